@@ -46,6 +46,7 @@ import numpy as np
 from gen2pac.errors import Gen2pacError
 from gen2pac.ga import GASettings, run_thesis_ga
 from gen2pac.job import make_move
+from gen2pac.pipeline import retime_best
 from gen2pac.retime import retime
 from gen2pac.robot import load_robot
 from gen2pac.timeopt import run_timeopt
@@ -80,12 +81,13 @@ def straight_line(robot, move):
 
 
 def default_method(intervals, n_grid=1000):
-    """run_timeopt, then its dense path re-timed (n_grid=1000 is retime's default, as in plan)."""
+    """run_timeopt, then its planned paths re-timed and the shortest kept, as plan does
+    (pipeline.retime_best; n_grid=1000 is retime's default)."""
     def run(robot, move):
         nodes = run_timeopt(robot, move.start, move.goal, GASettings(intervals=intervals),
                             np.random.default_rng(SEED))
-        return {"traj": retime(robot, nodes.q, path_q=nodes.path, node_index=nodes.path_node_index,
-                               n_grid=n_grid)}
+        nodes, traj = retime_best(robot, move, nodes, "timeopt", intervals, n_grid=n_grid)
+        return {"traj": traj, "start": nodes.info.get("start", "fallback")}
     return run
 
 

@@ -93,6 +93,8 @@ class NodePath:
         info: planner figures (best fitness, penalty, t_F, settings).
         path: (K, n) the planner's own path sampled densely, for re-timing (None: the spline
             through ``q``); path_node_index: where the nodes sit in ``path``.
+        alternatives: other planned results, best first, for the pipeline to re-time if this
+            one cannot be (the default planner's other start).
     """
 
     q: np.ndarray
@@ -102,6 +104,7 @@ class NodePath:
     info: dict = field(default_factory=dict)
     path: np.ndarray | None = None
     path_node_index: tuple[int, ...] | None = None
+    alternatives: tuple["NodePath", ...] = field(default=(), compare=False, repr=False)
 
 
 # --------------------------------------------------------------------------- kinematics

@@ -65,21 +65,47 @@ def plan(
             from .timeopt import run_timeopt
 
             nodes = run_timeopt(robot, move.start, move.goal, settings, rng, progress=progress)
-        check_gravity_feasible(robot, nodes.q)
+        nodes, traj = retime_best(robot, move, nodes, method, settings.intervals, dt=dt)
+    return PlanResult(robot, move, method, seed, settings, nodes, traj)
+
+
+def retime_best(robot: Robot, move: Move, nodes: NodePath, method: str, intervals: int,
+                dt: float = 0.008, **retime_kw) -> tuple[NodePath, Trajectory]:
+    """Re-time the planned result and its alternatives; keep the shortest verified trajectory.
+
+    Each re-timing costs about 30 ms. The planner ranks its results by its own t_F; what the user
+    gets is the re-timed duration, so that decides. For the thesis method a failure is final. For
+    the default method, if no planned path can be re-timed (e.g. one grazes a joint limit between
+    samples), the documented fallback is the straight line through ``intervals + 1`` nodes, which
+    can always be re-timed when gravity can be held along it (checked before planning)."""
+    best = None
+    failures = []
+    retimed = {}
+    for cand in (nodes, *nodes.alternatives):
+        check_gravity_feasible(robot, cand.q)
         try:
-            traj = retime(robot, nodes.q, dt=dt, path_q=nodes.path, node_index=nodes.path_node_index)
+            tr = retime(robot, cand.q, dt=dt, path_q=cand.path, node_index=cand.path_node_index, **retime_kw)
         except PlanningError as exc:
             if method == "thesis":
                 raise
-            # documented fallback: the optimised path cannot be re-timed (e.g. it grazes a joint
-            # limit between samples); the straight line through N + 1 nodes always can, if gravity
-            # can be held along it (checked above)
-            nodes = replace(
-                nodes, q=np.linspace(move.start, move.goal, settings.intervals + 1), path=None,
-                path_node_index=None, info={**nodes.info, "fallback": f"straight line ({exc})"},
-            )
-            traj = retime(robot, nodes.q, dt=dt)
-    return PlanResult(robot, move, method, seed, settings, nodes, traj)
+            failures.append(f"{cand.info.get('start', method)}: {exc}")
+            continue
+        retimed[cand.info.get("start", method)] = round(tr.duration, 6)
+        if best is None or tr.duration < best[1].duration:
+            best = (cand, tr)
+    if best is not None:
+        cand, traj = best
+        info = dict(cand.info)
+        if nodes.alternatives:
+            info["retimed_duration_s"] = retimed
+        if failures:
+            info["not_retimeable"] = failures
+        return replace(cand, alternatives=(), info=info), traj
+    nodes = replace(
+        nodes, q=np.linspace(move.start, move.goal, intervals + 1), path=None, path_node_index=None,
+        alternatives=(), info={**nodes.info, "fallback": f"straight line ({'; '.join(failures)})"},
+    )
+    return nodes, retime(robot, nodes.q, dt=dt, **retime_kw)
 
 
 def peak_summary(values: np.ndarray, names) -> str:

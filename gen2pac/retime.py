@@ -108,8 +108,9 @@ class Trajectory:
 def make_path(q_nodes: np.ndarray):
     """The not-a-knot cubic spline through the nodes at the uniform parameter s_i = i / (M - 1).
 
-    The planners place nodes at equal time steps, so a uniform parameter follows their timing;
-    the default planner optimises exactly this spline (timeopt.SplineBasis)."""
+    The planners place nodes at equal time steps, so a uniform parameter follows their timing.
+    Both planners hand over their own trajectory sampled densely (``path_q`` of :func:`retime`),
+    so the spline only interpolates between samples a few ms apart."""
     import toppra
 
     ss = np.linspace(0.0, 1.0, len(q_nodes))

@@ -10,9 +10,12 @@ joint dependent so that every candidate starts and ends at rest at the right pos
    piecewise-constant profile converges like 1/N towards the optimum; the linear one faster);
 2. "minimise t_F subject to |tau| <= tau_max, |qd| <= v_max, |qdd| <= a_max and the joint ranges at
    every sample" is solved as a constrained NLP by SLSQP, with the constraint Jacobian by forward
-   differences evaluated for all perturbed chromosomes in one batched inverse-dynamics call. It
-   starts from the thesis GA's elite (a short run of the thesis's GA with the same seed), and from
-   the straight line if that solve ends infeasible.
+   differences evaluated for all perturbed chromosomes in one batched inverse-dynamics call.
+
+SLSQP is a local method, and a move can have several locally time-optimal paths (which way the arm
+folds). So it is solved from two starts, one on each core: a minimum-effort path (least squares,
+:func:`minimum_effort`) and the thesis GA's elite (a short run of the thesis's GA with the same
+seed); the faster feasible result wins, and the straight line is the start of last resort.
 
 The planner returns the N + 1 node points (the J-table) and its own trajectory sampled densely as the
 geometric path that TOPP-RA then re-times exactly (retime.py).
@@ -33,6 +36,8 @@ PATH_SAMPLES = 8  # path samples per interval handed to the re-timing
 # the NLP keeps this far (rad, about 0.006 deg) inside each joint range, checked on the dense path
 # samples: the spline the re-timing draws through them must not leave the range
 RANGE_MARGIN = 1e-4
+ACCEL_BOX = 100.0
+EFFORT_NFEV = 50  # least-squares evaluations for the minimum-effort start (a Jacobian each)
 
 
 class LinearAccelerationProblem:
@@ -115,11 +120,16 @@ class LinearAccelerationProblem:
         """Where the joint-range rows sit in :meth:`constraints`' output."""
         k = self.n * (self.N * self.S + 1)
         kp = self.n * (self.N * PATH_SAMPLES + 1)
-        return slice(4 * k, 4 * k + 2 * kp)
+        return slice(2 * k, 2 * k + kp)
 
     def constraints(self, chrom: np.ndarray) -> np.ndarray:
         """Scaled inequality constraints (>= 0 when met) per chromosome: torque, velocity,
-        acceleration (where limited) and joint range at every sample."""
+        acceleration (where limited) and joint range at every sample.
+
+        One row per sample and limit, 1 - |x| / x_max (and the distance to the nearer end of the
+        joint range): the kink at x = 0 lies where the row is far from active, and half the rows of
+        separate upper and lower bounds make SLSQP's subproblems cheaper (measured: the vs6556g
+        default move's GA-started solve 2.2 s -> 1.8 s, t_F within 0.04 %)."""
         r = self.robot
         # one evaluation on the re-timing's dense samples: the joint ranges are checked on all of
         # them (a cubic can bulge past its bound between two dynamics samples), the dynamics on
@@ -130,23 +140,26 @@ class LinearAccelerationProblem:
         tau = self.rnea(qs, vs, as_) + r.coulomb * np.tanh(vs / FRICTION_SMOOTHING)
         w = r.upper - r.lower
         lo, hi = r.lower + RANGE_MARGIN, r.upper - RANGE_MARGIN
-        parts = [1 - tau / r.tau_max, 1 + tau / r.tau_max, 1 - vs / r.v_max, 1 + vs / r.v_max,
-                 (qp - lo) / w, (hi - qp) / w]
+        parts = [1 - np.abs(tau) / r.tau_max, 1 - np.abs(vs) / r.v_max, np.minimum(qp - lo, hi - qp) / w]
         if r.a_max is not None:
-            parts += [1 - as_ / r.a_max, 1 + as_ / r.a_max]
+            parts.append(1 - np.abs(as_) / r.a_max)
         P = len(chrom)
         c = np.concatenate([p.reshape(P, -1) for p in parts], axis=1)
         return c if self.keep_rows is None else c[:, self.keep_rows]
 
 
 def solve_min_time(prob: LinearAccelerationProblem, x0: np.ndarray, scale: np.ndarray, t_range, maxiter: int,
-                   margin: float = 0.6, rounds: int = 4):
+                   margin: float = 0.6, range_margin: float = 0.1, rounds: int = 4):
     """SLSQP on the scaled chromosome z = x / scale; returns (x, t_F, feasible, iterations).
 
-    The first round uses every constraint row. SLSQP often stalls on these problems; a restart
-    from its own answer (a fresh quasi-Newton model) gets further, so later rounds restart with only
-    the rows near their bound (value below ``margin``; 1 = far from the limit, 0 = at it), which also
-    keeps the QPs small, until a restart gains less than 0.01 %."""
+    The first round uses every torque, velocity and acceleration row, and the joint-range rows
+    within ``range_margin`` of a range end (as a fraction of the range). SLSQP often stalls on these
+    problems; a restart from its own answer (a fresh quasi-Newton model) gets further, so later
+    rounds restart with only the rows near their bound (value below ``margin``; 1 = far from the
+    limit, 0 = at it; range rows below ``range_margin``; violated rows always), which also keeps
+    the QPs small, until a restart gains less than 0.01 %. Measured on the vs6556g default move:
+    keeping only the range rows within 10 % of an end, instead of those below 0.6, took the
+    GA-started solve from 1.8 s to 1.1 s at the same result."""
     from scipy.optimize import minimize
 
     z = x0 / scale
@@ -154,16 +167,16 @@ def solve_min_time(prob: LinearAccelerationProblem, x0: np.ndarray, scale: np.nd
     eye = np.eye(z.size) * step
     grad = np.zeros(z.size)
     grad[-1] = scale[-1]
-    # a box of 10x the GA's coding bounds. Measured (bench/planners.py moves): a 1000x box gains
-    # 0.1 % on the vs6556g default move at 30 % more compute, and nothing on the others; planar3's
-    # better optimum (accelerations 23x the coding bound, found by the reference) is not reached
-    # from these starts with either box
-    bounds = [(-10.0, 10.0)] * (z.size - 1) + [(t_range[0] / scale[-1], t_range[1] / scale[-1])]
+    # a box of ACCEL_BOX times the GA's coding bounds (only a safeguard for SLSQP's steps: the
+    # constraints bound the accelerations). Measured from the minimum-effort start: planar3's
+    # default move uses 24.5 x at its optimum (0.6402 s re-timed with a 10 x box, 0.6361 s with
+    # 30 x or 100 x); the vs6556g default move 13 x; no bench move is slower with 100 x
+    bounds = [(-ACCEL_BOX, ACCEL_BOX)] * (z.size - 1) + [(t_range[0] / scale[-1], t_range[1] / scale[-1])]
     prob.keep_rows = None
     c0 = prob.constraints((z * scale)[None])[0]
     keep = np.ones(c0.size, dtype=bool)
     rng_rows = prob.range_rows()
-    keep[rng_rows] = c0[rng_rows] < margin  # joint-range rows far from their limit start out
+    keep[rng_rows] = c0[rng_rows] < range_margin  # joint-range rows far from their limit start out
     nit = 0
     t_prev = np.inf
     for _ in range(rounds):
@@ -192,6 +205,7 @@ def solve_min_time(prob: LinearAccelerationProblem, x0: np.ndarray, scale: np.nd
             break  # a restart gained nothing
         t_prev = t_now if c_all.min() >= -1e-6 else t_prev
         keep = c_all < margin  # restart on the rows near their bound (violated rows included)
+        keep[rng_rows] = c_all[rng_rows] < range_margin
     feasible = float(c_all.min()) >= -1e-6
     x = z * scale
     return x, float(x[-1]), feasible, nit
@@ -225,11 +239,145 @@ def refine(coarse: LinearAccelerationProblem, x: np.ndarray, fine: LinearAcceler
     return np.concatenate([a_f[:, : fine.N - 1].ravel(), [x[-1]]])
 
 
+def minimum_effort(prob: LinearAccelerationProblem, x0: np.ndarray, max_nfev: int = EFFORT_NFEV) -> np.ndarray:
+    """The chromosome at x0's fixed t_F that minimises the mean squared torque ratio
+    (tau / tau_max)^2 over the samples (friction included), with hinge penalties where a velocity,
+    acceleration or joint-range limit is exceeded: a least-squares problem (scipy least_squares,
+    trust-region reflective) with forward-difference Jacobians from one batched call.
+
+    Used as the start of the minimum-time NLP. A minimum-time optimum and a minimum-effort path at
+    a nearby t_F tend to fold the arm the same way (both lower the inertia the torques must move),
+    while SLSQP, started from a slow path, settles in whichever fold its first steps reach. Measured
+    on planar3 (0, 0, 0) -> (90, 60, 30) deg: from the thesis GA's elite, from a straight line and
+    from a straight line with a 60 or 90 deg bump on any one joint, SLSQP ends at t_F = 0.667 s with
+    J3 folded forwards; from the minimum-effort path at 0.638 s with J3 folded back, as the
+    direct-collocation reference (bench/planners.py) does."""
+    from scipy.optimize import least_squares
+
+    r = prob.robot
+    tf = float(x0[-1])
+    scale = max(float(np.abs(x0[:-1]).max()), 1e-9)
+    step = PATH_SAMPLES // prob.S
+
+    def residuals(z: np.ndarray) -> np.ndarray:
+        chrom = np.concatenate([z * scale, np.full((len(z), 1), tf)], axis=1)
+        _tf, _Q, qp, vp, ap = prob.states(chrom, samples=PATH_SAMPLES)
+        qs, vs, as_ = qp[:, ::step], vp[:, ::step], ap[:, ::step]
+        tau = prob.rnea(qs, vs, as_) + r.coulomb * np.tanh(vs / FRICTION_SMOOTHING)
+        w = r.upper - r.lower
+        parts = [tau / r.tau_max / np.sqrt(qs.shape[1]),
+                 10.0 * np.maximum(np.abs(vs) / r.v_max - 1.0, 0.0),
+                 100.0 * np.maximum(r.lower - qp, 0.0) / w, 100.0 * np.maximum(qp - r.upper, 0.0) / w]
+        if r.a_max is not None:
+            parts.append(10.0 * np.maximum(np.abs(as_) / r.a_max - 1.0, 0.0))
+        return np.concatenate([p.reshape(len(z), -1) for p in parts], axis=1)
+
+    def jac(z: np.ndarray) -> np.ndarray:
+        eps = 1e-6
+        res = residuals(np.vstack([z, z + np.eye(z.size) * eps]))
+        return ((res[1:] - res[0]) / eps).T
+
+    sol = least_squares(lambda z: residuals(z[None])[0], x0[:-1] / scale, jac=jac, method="trf",
+                        max_nfev=max_nfev)
+    return np.concatenate([sol.x * scale, [tf]])
+
+
+def time_scaled(prob: LinearAccelerationProblem, x: np.ndarray, iterations: int = 40) -> np.ndarray:
+    """The same path with its timing uniformly stretched or shrunk to the shortest t_F (bisection,
+    0.1 % steps at the end) at which it meets every constraint; x unchanged if no t_F in 1/20 .. 20
+    times x's does. Scaling t_F by 1/k scales every acceleration by k^2 (the dependent ones too,
+    since both right-hand sides of the 2 x 2 solve scale by k^2), so the positions stay the same."""
+    tf = float(x[-1])
+
+    def at(t: float) -> np.ndarray:
+        y = x.copy()
+        y[:-1] *= (tf / t) ** 2
+        y[-1] = t
+        return y
+
+    lo, hi = tf / 20.0, tf * 20.0
+    if prob.constraints(at(hi)[None]).min() < 0:
+        return x
+    for _ in range(iterations):
+        mid = float(np.sqrt(lo * hi))
+        if prob.constraints(at(mid)[None]).min() >= 0:
+            hi = mid
+        else:
+            lo = mid
+        if hi / lo < 1.001:
+            break
+    return at(hi)
+
+
 def _level(robot: Robot, q0, qf, settings: GASettings, N: int):
     prob = LinearAccelerationProblem(robot, q0, qf, N, samples=2)
     tp = ThesisProblem(robot, q0, qf, replace(settings, intervals=N))  # scales: coding bounds, t_F range
     scale = np.concatenate([np.repeat(tp.acc_bound, N - 1), [tp.t_bounds[1]]])
     return prob, tp, scale, (0.1 * tp.t_bounds[0], 2.0 * tp.t_bounds[1])
+
+
+def _solve_levels(setups, x: np.ndarray, maxiter: int, label: str) -> dict:
+    """The NLP coarse to fine from chromosome x of the first level."""
+    nit = 0
+    for k, (pk, _tpk, sk, trk) in enumerate(setups):
+        if k > 0:
+            x = refine(setups[k - 1][0], x, pk)
+        x, tf, ok, it = solve_min_time(pk, x, sk, trk, maxiter)
+        nit += it
+    return {"start": label, "t_f_s": tf, "feasible": ok, "iterations": nit, "x": x}
+
+
+def _fork_available() -> bool:
+    import multiprocessing as mp
+    import os
+
+    if os.environ.get("GEN2PAC_JOBS", "") == "1":
+        return False
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return cores >= 2 and "fork" in mp.get_all_start_methods()
+
+
+def run_both(in_child: Callable[[], dict], here: Callable[[], dict]) -> tuple[dict, dict]:
+    """``in_child()`` in a forked process while ``here()`` runs in this one; both results.
+
+    Both functions are deterministic and independent, so the results are the same as running them
+    one after the other, which is what happens with one core (or GEN2PAC_JOBS=1, or no fork).
+    If the child fails for any reason, ``in_child`` is run again here, so an error in it surfaces
+    as it would serially. The child is always ended before this returns, Ctrl-C included."""
+    import multiprocessing as mp
+    import sys
+
+    if not _fork_available():
+        return in_child(), here()
+    ctx = mp.get_context("fork")
+    receiver, sender = ctx.Pipe(duplex=False)
+
+    def target() -> None:
+        try:
+            sender.send(("ok", in_child()))
+        except BaseException as exc:  # reported to the parent, which re-runs the branch itself
+            sender.send(("error", repr(exc)))
+
+    for stream in (sys.stdout, sys.stderr):  # else the child would flush the parent's buffers too
+        stream.flush()
+    proc = ctx.Process(target=target, daemon=True)
+    proc.start()
+    sender.close()
+    try:
+        mine = here()
+        try:
+            status, theirs = receiver.recv()
+        except EOFError:
+            status, theirs = "error", "the worker process ended without a result"
+        proc.join()
+    finally:
+        receiver.close()
+        if proc.is_alive():
+            proc.terminate()
+            proc.join()
+    if status != "ok":
+        theirs = in_child()
+    return theirs, mine
 
 
 def run_timeopt(
@@ -243,58 +391,76 @@ def run_timeopt(
 ) -> NodePath:
     """See the module docstring. ``settings.intervals`` is N (N + 1 node points).
 
-    Coarse to fine: the NLP is solved at N / 2 intervals first (from the thesis GA's elite at that
-    resolution), and its profile refined to N intervals as the start of the final solve. Measured on
-    the bench moves: the same durations as solving at N directly, in about half the time."""
+    Coarse to fine: the NLP is solved at N / 2 intervals first and its profile refined to N
+    intervals as the start of the final solve. Measured on the bench moves: the same durations as
+    solving at N directly, in about half the time.
+
+    Two starts, solved side by side on two cores (one after the other on one):
+      * ``minimum-effort``: the straight line's timing at the move's bang-bang time estimate
+        (the thesis's t* from the coding bounds), reshaped by :func:`minimum_effort` and
+        :func:`time_scaled` to a feasible start near the optimum;
+      * ``thesis-ga``: the elite of a short run of the thesis's GA (a quarter of the generations,
+        same seed) at N / 2.
+    The faster feasible result is returned, the other one as ``alternatives`` (the pipeline
+    re-times it if the first cannot be re-timed). If neither is feasible, the straight line is
+    tried as a third start. Each start alone ends up to 1.3 % slower than the other on some of
+    the random moves measured (bench/README.md); planar3's default move needs the minimum-effort
+    start (1.07 x the reference from the GA start)."""
     settings.validate()
     q0 = np.asarray(q0, dtype=float)
     qf = np.asarray(qf, dtype=float)
     N = settings.intervals
     levels = [N // 2, N] if N >= 8 else [N]
     setups = [_level(robot, q0, qf, settings, n_) for n_ in levels]
-    prob, tp, scale, t_range = setups[-1]
+    prob = setups[-1][0]
     p0, tp0 = setups[0][0], setups[0][1]
     ga_gens = max(1, settings.generations // 4)
-    ga = run_thesis_ga(robot, q0, qf, replace(settings, intervals=levels[0], generations=ga_gens), rng,
-                       progress=progress)
-    starts = [
-        ("thesis-ga", chromosome_from_nodes(p0, resample_nodes(ga.q, levels[0]), max(ga.info["t_f_s"], tp0.t_bounds[0]))),
-        ("straight-line", chromosome_from_nodes(p0, np.linspace(q0, qf, levels[0] + 1), tp0.t_bounds[1])),
-    ]
-    results = []
-    for label, x in starts:  # the straight line only if the GA start ends infeasible
-        nit = 0
-        for k, (pk, _tpk, sk, trk) in enumerate(setups):
-            if k > 0:
-                x = refine(setups[k - 1][0], x, pk)
-            x, tf, ok, it = solve_min_time(pk, x, sk, trk, maxiter)
-            nit += it
-        results.append({"start": label, "t_f_s": tf, "feasible": ok, "iterations": nit, "x": x})
-        if ok:
-            break
+    line = np.linspace(q0, qf, levels[0] + 1)
+    ga_info: dict = {}
+
+    def effort_branch() -> dict:
+        t_star = 2.0 * tp0.t_bounds[0]  # ga.time_bounds: the range is [t*/2, 4 t*]
+        x = time_scaled(p0, minimum_effort(p0, chromosome_from_nodes(p0, line, t_star)))
+        return _solve_levels(setups, x, maxiter, "minimum-effort")
+
+    def ga_branch() -> dict:
+        ga = run_thesis_ga(robot, q0, qf, replace(settings, intervals=levels[0], generations=ga_gens), rng,
+                           progress=progress)
+        ga_info.update(history=ga.history, t_f_s=ga.info["t_f_s"])
+        x = chromosome_from_nodes(p0, resample_nodes(ga.q, levels[0]), max(ga.info["t_f_s"], tp0.t_bounds[0]))
+        return _solve_levels(setups, x, maxiter, "thesis-ga")
+
+    results = list(run_both(effort_branch, ga_branch))
+    if not any(r["feasible"] for r in results):
+        x = chromosome_from_nodes(p0, line, tp0.t_bounds[1])
+        results.append(_solve_levels(setups, x, maxiter, "straight-line"))
     if progress is not None:
         progress(settings.generations - ga_gens)
-    best = min(results, key=lambda r: (not r["feasible"], r["t_f_s"]))
-    _tf, Q, path, *_ = prob.states(best["x"][None], samples=PATH_SAMPLES)
-    nodes = Q[0].T.copy()
-    nodes[0], nodes[-1] = q0, qf
-    path = path[0].copy()
-    path[0], path[-1] = q0, qf
-    return NodePath(
-        q=nodes,
-        t=np.linspace(0.0, best["t_f_s"], N + 1),
-        method="timeopt",
-        history=ga.history,
-        info={
-            "nlp_t_f_s": best["t_f_s"],
-            "start": best["start"],
-            "feasible": best["feasible"],
-            "starts": [{k: v for k, v in r.items() if k != "x"} for r in results],
-            "thesis_ga_t_f_s": ga.info["t_f_s"],
-            "thesis_ga_generations": ga_gens,
-            "chromosome_genes": prob.n_genes,
-            "levels": levels,
-        },
-        path=path,
-        path_node_index=tuple(range(0, N * PATH_SAMPLES + 1, PATH_SAMPLES)),
-    )
+    ranked = sorted(results, key=lambda r: (not r["feasible"], r["t_f_s"]))  # stable: ties keep order
+    info = {
+        "starts": [{k: v for k, v in r.items() if k != "x"} for r in results],
+        "thesis_ga_t_f_s": ga_info["t_f_s"],
+        "thesis_ga_generations": ga_gens,
+        "chromosome_genes": prob.n_genes,
+        "levels": levels,
+    }
+
+    def node_path(r: dict, alternatives: tuple) -> NodePath:
+        _tf, Q, path, *_ = prob.states(r["x"][None], samples=PATH_SAMPLES)
+        nodes = Q[0].T.copy()
+        nodes[0], nodes[-1] = q0, qf
+        path = path[0].copy()
+        path[0], path[-1] = q0, qf
+        return NodePath(
+            q=nodes,
+            t=np.linspace(0.0, r["t_f_s"], N + 1),
+            method="timeopt",
+            history=ga_info["history"],
+            info={"nlp_t_f_s": r["t_f_s"], "start": r["start"], "feasible": r["feasible"], **info},
+            path=path,
+            path_node_index=tuple(range(0, N * PATH_SAMPLES + 1, PATH_SAMPLES)),
+            alternatives=alternatives,
+        )
+
+    others = tuple(node_path(r, ()) for r in ranked[1:] if r["feasible"])
+    return node_path(ranked[0], others)

@@ -1,6 +1,7 @@
 """The same inputs and seed give byte-identical output folders: in separate processes, from different
-working directories and output paths, with different hash seeds and BLAS thread counts, and in
-process. No timestamps, absolute paths or hash-order dependence in the files."""
+working directories and output paths, with different hash seeds and BLAS thread counts, with the
+default planner's two starts forked or serial (GEN2PAC_JOBS=1), and in process. No timestamps,
+absolute paths or hash-order dependence in the files."""
 
 import json
 import os
@@ -37,17 +38,18 @@ def runs(tmp_path_factory):
     jobs = {
         # name: (args, environment differences)
         "vs-a": (VS_ALL + ["--seed", "1"], {"OPENBLAS_NUM_THREADS": "1", "PYTHONHASHSEED": "1"}),
-        "vs-b": (VS_ALL + ["--seed", "1"], {"OPENBLAS_NUM_THREADS": "2", "PYTHONHASHSEED": "2"}),
+        "vs-b": (VS_ALL + ["--seed", "1"], {"OPENBLAS_NUM_THREADS": "2", "PYTHONHASHSEED": "2", "GEN2PAC_JOBS": "1"}),
         "vs-seed2": (VS_ALL + ["--seed", "2"], {}),
         "planar-a": (PLANAR, {"PYTHONHASHSEED": "3", "OMP_NUM_THREADS": "1"}),
-        "planar-b": (PLANAR, {"PYTHONHASHSEED": "4", "OPENBLAS_NUM_THREADS": "3"}),
+        "planar-b": (PLANAR, {"PYTHONHASHSEED": "4", "OPENBLAS_NUM_THREADS": "3", "GEN2PAC_JOBS": "1"}),
     }
     procs = {}
     for name, (args, env_extra) in jobs.items():
         cwd = base / f"cwd-{name}"  # a different working directory and output path per run
         cwd.mkdir()
         env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS",
-                                                                   "MKL_NUM_THREADS", "PYTHONHASHSEED")}
+                                                                   "MKL_NUM_THREADS", "PYTHONHASHSEED",
+                                                                   "GEN2PAC_JOBS")}
         env.update(env_extra)
         out = f"out-{name}" if name.endswith("a") else str(cwd / "nested" / f"out-{name}")  # relative / absolute
         procs[name] = (subprocess.Popen([exe, "plan", "--out", out, *args], cwd=cwd, env=env,

@@ -11,10 +11,13 @@ For each move it prints, in one markdown table:
 * the thesis GA's node points re-timed by TOPP-RA (gen2pac.retime),
 * the straight line in joint space (11 nodes) re-timed,
 * the default method (gen2pac.timeopt.run_timeopt, seed 1) at N = 10 and N = 20 intervals, its
-  dense path re-timed as ``gen2pac plan`` does (n_grid = 1000), and N = 20 once more re-timed on a
-  fine TOPP-RA grid (n_grid = 4000) to separate the planner's share of the gap from the re-timing's,
+  planned paths re-timed and the shortest kept as ``gen2pac plan`` does (pipeline.retime_best,
+  n_grid = 1000), and N = 20 once more re-timed on a fine TOPP-RA grid (n_grid = 4000) to separate
+  the planner's share of the gap from the re-timing's,
 
-each with its ratio to T_ref, and the compute seconds (median of 3 runs) of each method.
+each with its ratio to T_ref, and the compute seconds (median of 3 runs) of each method. A second
+table gives, for N = 20, each of the default method's two starts (minimum-effort, thesis GA) re-timed
+on its own, and which one was kept.
 
 All models are friction-free (Coulomb friction set to zero) because the reference has no friction
 model; the durations are therefore not those ``gen2pac plan`` reports for robots with friction.
@@ -58,6 +61,7 @@ MOVES = [
     ("vs6556g (-60,-30,60,0,45,0)->(60,20,100,90,-30,90)", "vs6556g",
      "-60,-30,60,0,45,0", "60,20,100,90,-30,90"),
     ("kr6r900 default", "kr6r900", None, None),
+    ("irb120 default", "irb120", None, None),
 ]
 SEED = 1
 REPEATS = 3
@@ -87,7 +91,8 @@ def default_method(intervals, n_grid=1000):
         nodes = run_timeopt(robot, move.start, move.goal, GASettings(intervals=intervals),
                             np.random.default_rng(SEED))
         nodes, traj = retime_best(robot, move, nodes, "timeopt", intervals, n_grid=n_grid)
-        return {"traj": traj, "start": nodes.info.get("start", "fallback")}
+        return {"traj": traj, "start": nodes.info.get("start", "fallback"),
+                "by_start": nodes.info.get("retimed_duration_s", {})}
     return run
 
 
@@ -203,6 +208,19 @@ def table(rows):
     return "\n".join(lines), notes
 
 
+def starts_table(rows, key="def20"):
+    """The default method's starts, each re-timed (pipeline.retime_best records them)."""
+    names = sorted({s for row in rows for s in row[key].get("by_start", {})})
+    lines = ["| move | " + " | ".join(f"{n} start re-timed" for n in names) + " | kept |",
+             "|" + "---|" * (len(names) + 2)]
+    for row in rows:
+        T = None if row["ref"] is None else row["ref"]["T"]
+        by = row[key].get("by_start", {})
+        cells = [cell(by.get(n), T) if n in by else "-" for n in names]
+        lines.append(f"| {row['label']} | " + " | ".join(cells) + f" | {row[key].get('start', '-')} |")
+    return "\n".join(lines)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="skip the reference, one run per planner")
@@ -231,6 +249,9 @@ def main(argv=None):
         print()
     for n in notes:
         print(f"* {n}")
+    print("\nThe default method (N=20) solves from two starts and keeps the shorter re-timed result; "
+          "each start's result re-timed:\n")
+    print(starts_table(rows))
     print(f"\ntotal wall time {time.perf_counter() - t0:.0f} s")
 
 

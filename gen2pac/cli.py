@@ -78,8 +78,9 @@ def main() -> None:
 @click.option("--goal", metavar="DEG,..", help="Goal pose, controller joint angles in degrees.")
 @click.option("--seed", default=1, show_default=True, type=int, help="Random seed; the same seed gives the same files.")
 @click.option("--method", default="timeopt", show_default=True, type=click.Choice(["timeopt", "thesis"]),
-              help="timeopt: the thesis's acceleration parameterisation solved for minimum time (an NLP seeded "
-                   "by the thesis GA); thesis: the thesis's GA as published. Both are re-timed by TOPP-RA.")
+              help="timeopt: the thesis's acceleration parameterisation solved for minimum time (an NLP from two "
+                   "starts on two cores: a minimum-effort path and the thesis GA's elite); thesis: the "
+                   "thesis's GA as published. Both are re-timed by TOPP-RA.")
 @click.option("--payload", metavar="KG", help="Payload mass at the flange, kg.")
 @click.option("--payload-com", metavar="X,Y,Z", help="Payload centre of mass in the flange frame, m.")
 @click.option("--payload-inertia", metavar="IXX,IYY,IZZ", help="Payload inertia about its centre of mass, kg m^2.")

@@ -401,11 +401,11 @@ def run_timeopt(
         :func:`time_scaled` to a feasible start near the optimum;
       * ``thesis-ga``: the elite of a short run of the thesis's GA (a quarter of the generations,
         same seed) at N / 2.
-    The faster feasible result is returned, the other one as ``alternatives`` (the pipeline
-    re-times it if the first cannot be re-timed). If neither is feasible, the straight line is
-    tried as a third start. Each start alone ends up to 1.3 % slower than the other on some of
-    the random moves measured (bench/README.md); planar3's default move needs the minimum-effort
-    start (1.07 x the reference from the GA start)."""
+    The faster feasible result (by the NLP's t_F) is returned, the other feasible one as
+    ``alternatives``; pipeline.retime_best re-times both and keeps the shorter. If neither is
+    feasible, the straight line is tried as a third start. On 32 random moves
+    (bench/random_moves.py) the start not kept was up to 0.8 % slower; planar3's default move needs
+    the minimum-effort start (1.07 x the reference from the GA start, 1.02 x from it)."""
     settings.validate()
     q0 = np.asarray(q0, dtype=float)
     qf = np.asarray(qf, dtype=float)

@@ -121,3 +121,20 @@ def test_the_shortest_retimed_candidate_wins(planar):
     assert nodes.info["start"] == opt.info["start"]
     assert traj.duration == pytest.approx(nodes.info["retimed_duration_s"][opt.info["start"]], abs=1e-6)
     assert nodes.info["retimed_duration_s"]["line"] > traj.duration
+
+
+def test_run_both_ends_the_child_when_interrupted_here():
+    """Ctrl-C while both starts run: the forked child is ended, not left running."""
+    import multiprocessing
+    import time
+
+    if not timeopt._fork_available():
+        pytest.skip("needs fork and two cores")
+
+    def here():
+        time.sleep(0.2)  # the child has started
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        timeopt.run_both(lambda: time.sleep(60) or {}, here)
+    assert multiprocessing.active_children() == []

@@ -316,22 +316,29 @@ def _level(robot: Robot, q0, qf, settings: GASettings, N: int):
     return prob, tp, scale, (0.1 * tp.t_bounds[0], 2.0 * tp.t_bounds[1])
 
 
-def _solve_levels(setups, x: np.ndarray, maxiter: int, label: str) -> dict:
-    """The NLP coarse to fine from chromosome x of the first level."""
+def _solve_levels(setups, x: np.ndarray, maxiter: int, label: str,
+                  tick: Callable[[], None] | None = None) -> dict:
+    """The NLP coarse to fine from chromosome x of the first level; ``tick()`` after each level
+    but the last."""
     nit = 0
     for k, (pk, _tpk, sk, trk) in enumerate(setups):
         if k > 0:
             x = refine(setups[k - 1][0], x, pk)
         x, tf, ok, it = solve_min_time(pk, x, sk, trk, maxiter)
         nit += it
+        if tick is not None and k < len(setups) - 1:
+            tick()
     return {"start": label, "t_f_s": tf, "feasible": ok, "iterations": nit, "x": x}
 
 
 def _fork_available() -> bool:
+    """A forked second process is used on Linux with two or more usable cores, unless
+    GEN2PAC_JOBS=1. (Elsewhere fork is unavailable or unsafe with some BLAS libraries.)"""
     import multiprocessing as mp
     import os
+    import sys
 
-    if os.environ.get("GEN2PAC_JOBS", "") == "1":
+    if os.environ.get("GEN2PAC_JOBS", "") == "1" or not sys.platform.startswith("linux"):
         return False
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
     return cores >= 2 and "fork" in mp.get_all_start_methods()
@@ -417,6 +424,15 @@ def run_timeopt(
     ga_gens = max(1, settings.generations // 4)
     line = np.linspace(q0, qf, levels[0] + 1)
     ga_info: dict = {}
+    # the progress bar counts generations: the GA's, then a third of the rest when this process's
+    # coarse solve ends (about a quarter of the solve time), the rest at the end
+    coarse_units = (settings.generations - ga_gens) // 3 if len(setups) > 1 else 0
+    ticked = []
+
+    def coarse_done() -> None:
+        if progress is not None and not ticked:
+            progress(coarse_units)
+            ticked.append(coarse_units)
 
     def effort_branch() -> dict:
         t_star = 2.0 * tp0.t_bounds[0]  # ga.time_bounds: the range is [t*/2, 4 t*]
@@ -428,14 +444,14 @@ def run_timeopt(
                            progress=progress)
         ga_info.update(history=ga.history, t_f_s=ga.info["t_f_s"])
         x = chromosome_from_nodes(p0, resample_nodes(ga.q, levels[0]), max(ga.info["t_f_s"], tp0.t_bounds[0]))
-        return _solve_levels(setups, x, maxiter, "thesis-ga")
+        return _solve_levels(setups, x, maxiter, "thesis-ga", tick=coarse_done)
 
     results = list(run_both(effort_branch, ga_branch))
     if not any(r["feasible"] for r in results):
         x = chromosome_from_nodes(p0, line, tp0.t_bounds[1])
         results.append(_solve_levels(setups, x, maxiter, "straight-line"))
     if progress is not None:
-        progress(settings.generations - ga_gens)
+        progress(settings.generations - ga_gens - sum(ticked))
     ranked = sorted(results, key=lambda r: (not r["feasible"], r["t_f_s"]))  # stable: ties keep order
     info = {
         "starts": [{k: v for k, v in r.items() if k != "x"} for r in results],

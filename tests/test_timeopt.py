@@ -138,3 +138,13 @@ def test_run_both_ends_the_child_when_interrupted_here():
     with pytest.raises(KeyboardInterrupt):
         timeopt.run_both(lambda: time.sleep(60) or {}, here)
     assert multiprocessing.active_children() == []
+
+
+@pytest.mark.parametrize("method", ["timeopt", "thesis"])
+def test_progress_counts_up_to_the_generations_in_steps(planar, method):
+    """The CLI's bar has length = generations; both planners fill it exactly, in more than one step."""
+    steps = []
+    settings = GASettings(intervals=10, generations=12, population=8)
+    pipeline.plan(planar, make_move(planar, None, None), method, settings, seed=1, progress=steps.append)
+    assert sum(steps) == settings.generations
+    assert len(steps) >= 3 and all(s > 0 for s in steps)

@@ -37,6 +37,7 @@ PATH_SAMPLES = 8  # path samples per interval handed to the re-timing
 # samples: the spline the re-timing draws through them must not leave the range
 RANGE_MARGIN = 1e-4
 ACCEL_BOX = 100.0
+FD_STEP = 1e-6  # forward-difference step on the scaled chromosome
 EFFORT_NFEV = 50  # least-squares evaluations for the minimum-effort start (a Jacobian each)
 
 
@@ -122,6 +123,20 @@ class LinearAccelerationProblem:
         kp = self.n * (self.N * PATH_SAMPLES + 1)
         return slice(2 * k, 2 * k + kp)
 
+    def sampled(self, chrom: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Dense positions (P, N * PATH_SAMPLES + 1, n), and velocities, accelerations and joint
+        torques (friction smoothed) at the S dynamics samples per interval.
+
+        One evaluation on the re-timing's dense samples: the joint ranges are checked on all of
+        them (a cubic can bulge past its bound between two dynamics samples), the dynamics on every
+        (PATH_SAMPLES / S)-th, which are exactly the S samples per interval."""
+        r = self.robot
+        _tf, _Q, qp, vp, ap = self.states(chrom, samples=PATH_SAMPLES)
+        step = PATH_SAMPLES // self.S
+        qs, vs, as_ = qp[:, ::step], vp[:, ::step], ap[:, ::step]
+        tau = self.rnea(qs, vs, as_) + r.coulomb * np.tanh(vs / FRICTION_SMOOTHING)
+        return qp, vs, as_, tau
+
     def constraints(self, chrom: np.ndarray) -> np.ndarray:
         """Scaled inequality constraints (>= 0 when met) per chromosome: torque, velocity,
         acceleration (where limited) and joint range at every sample.
@@ -131,13 +146,7 @@ class LinearAccelerationProblem:
         separate upper and lower bounds make SLSQP's subproblems cheaper (measured: the vs6556g
         default move's GA-started solve 2.2 s -> 1.8 s, t_F within 0.04 %)."""
         r = self.robot
-        # one evaluation on the re-timing's dense samples: the joint ranges are checked on all of
-        # them (a cubic can bulge past its bound between two dynamics samples), the dynamics on
-        # every (PATH_SAMPLES / S)-th, which are exactly the S samples per interval
-        _tf, _Q, qp, vp, ap = self.states(chrom, samples=PATH_SAMPLES)
-        step = PATH_SAMPLES // self.S
-        qs, vs, as_ = qp[:, ::step], vp[:, ::step], ap[:, ::step]
-        tau = self.rnea(qs, vs, as_) + r.coulomb * np.tanh(vs / FRICTION_SMOOTHING)
+        qp, vs, as_, tau = self.sampled(chrom)
         w = r.upper - r.lower
         lo, hi = r.lower + RANGE_MARGIN, r.upper - RANGE_MARGIN
         parts = [1 - np.abs(tau) / r.tau_max, 1 - np.abs(vs) / r.v_max, np.minimum(qp - lo, hi - qp) / w]
@@ -146,6 +155,13 @@ class LinearAccelerationProblem:
         P = len(chrom)
         c = np.concatenate([p.reshape(P, -1) for p in parts], axis=1)
         return c if self.keep_rows is None else c[:, self.keep_rows]
+
+
+def forward_differences(fun: Callable[[np.ndarray], np.ndarray], z: np.ndarray, step: float = FD_STEP):
+    """fun(z) and its Jacobian (rows: outputs) by forward differences, with ``fun`` evaluated once
+    on the batch of z and all z + step e_i (one batched inverse-dynamics call)."""
+    f = fun(np.vstack([z, z + np.eye(z.size) * step]))
+    return f[0], ((f[1:] - f[0]) / step).T
 
 
 def solve_min_time(prob: LinearAccelerationProblem, x0: np.ndarray, scale: np.ndarray, t_range, maxiter: int,
@@ -163,8 +179,6 @@ def solve_min_time(prob: LinearAccelerationProblem, x0: np.ndarray, scale: np.nd
     from scipy.optimize import minimize
 
     z = x0 / scale
-    step = 1e-6
-    eye = np.eye(z.size) * step
     grad = np.zeros(z.size)
     grad[-1] = scale[-1]
     # a box of ACCEL_BOX times the GA's coding bounds (only a safeguard for SLSQP's steps: the
@@ -186,9 +200,8 @@ def solve_min_time(prob: LinearAccelerationProblem, x0: np.ndarray, scale: np.nd
         def cj(zz):
             key = zz.tobytes()
             if key not in cache:
-                c = prob.constraints(np.vstack([zz, zz + eye]) * scale)
                 cache.clear()
-                cache[key] = (c[0], ((c[1:] - c[0]) / step).T)
+                cache[key] = forward_differences(lambda batch: prob.constraints(batch * scale), zz)
             return cache[key]
 
         res = minimize(
@@ -257,27 +270,19 @@ def minimum_effort(prob: LinearAccelerationProblem, x0: np.ndarray, max_nfev: in
     r = prob.robot
     tf = float(x0[-1])
     scale = max(float(np.abs(x0[:-1]).max()), 1e-9)
-    step = PATH_SAMPLES // prob.S
 
     def residuals(z: np.ndarray) -> np.ndarray:
-        chrom = np.concatenate([z * scale, np.full((len(z), 1), tf)], axis=1)
-        _tf, _Q, qp, vp, ap = prob.states(chrom, samples=PATH_SAMPLES)
-        qs, vs, as_ = qp[:, ::step], vp[:, ::step], ap[:, ::step]
-        tau = prob.rnea(qs, vs, as_) + r.coulomb * np.tanh(vs / FRICTION_SMOOTHING)
+        qp, vs, as_, tau = prob.sampled(np.concatenate([z * scale, np.full((len(z), 1), tf)], axis=1))
         w = r.upper - r.lower
-        parts = [tau / r.tau_max / np.sqrt(qs.shape[1]),
+        parts = [tau / r.tau_max / np.sqrt(vs.shape[1]),
                  10.0 * np.maximum(np.abs(vs) / r.v_max - 1.0, 0.0),
                  100.0 * np.maximum(r.lower - qp, 0.0) / w, 100.0 * np.maximum(qp - r.upper, 0.0) / w]
         if r.a_max is not None:
             parts.append(10.0 * np.maximum(np.abs(as_) / r.a_max - 1.0, 0.0))
         return np.concatenate([p.reshape(len(z), -1) for p in parts], axis=1)
 
-    def jac(z: np.ndarray) -> np.ndarray:
-        eps = 1e-6
-        res = residuals(np.vstack([z, z + np.eye(z.size) * eps]))
-        return ((res[1:] - res[0]) / eps).T
-
-    sol = least_squares(lambda z: residuals(z[None])[0], x0[:-1] / scale, jac=jac, method="trf",
+    sol = least_squares(lambda z: residuals(z[None])[0], x0[:-1] / scale,
+                        jac=lambda z: forward_differences(residuals, z)[1], method="trf",
                         max_nfev=max_nfev)
     return np.concatenate([sol.x * scale, [tf]])
 

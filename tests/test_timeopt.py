@@ -16,6 +16,12 @@ from gen2pac.job import make_move
 PLANAR3_REFERENCE_S = 0.6241
 
 
+@pytest.fixture(params=["vs6556g", "planar3"])
+def robot(request):
+    """A 6-axis robot with gravity and friction, and the horizontal planar arm."""
+    return request.getfixturevalue({"vs6556g": "vs", "planar3": "planar"}[request.param])
+
+
 def coarse(robot, N=10):
     move = make_move(robot, None, None)
     prob = timeopt.LinearAccelerationProblem(robot, move.start, move.goal, N)
@@ -23,9 +29,7 @@ def coarse(robot, N=10):
     return move, prob, line
 
 
-@pytest.mark.parametrize("name", ["vs6556g", "planar3"])
-def test_time_scaled_keeps_the_path_and_ends_at_the_first_feasible_time(request, name):
-    robot = request.getfixturevalue({"vs6556g": "vs", "planar3": "planar"}[name])
+def test_time_scaled_keeps_the_path_and_ends_at_the_first_feasible_time(robot):
     _move, prob, line = coarse(robot)
     x = timeopt.chromosome_from_nodes(prob, line, 3.0)
     y = timeopt.time_scaled(prob, x)
@@ -54,9 +58,7 @@ def effort(prob, x):
     return float(np.mean((tau / prob.robot.tau_max) ** 2)), q[0], qd[0]
 
 
-@pytest.mark.parametrize("name", ["vs6556g", "planar3"])
-def test_minimum_effort_lowers_the_effort_and_keeps_the_move(request, name):
-    robot = request.getfixturevalue({"vs6556g": "vs", "planar3": "planar"}[name])
+def test_minimum_effort_lowers_the_effort_and_keeps_the_move(robot):
     move, prob, line = coarse(robot)
     x0 = timeopt.chromosome_from_nodes(prob, line, 1.0)
     x = timeopt.minimum_effort(prob, x0)

@@ -207,6 +207,8 @@ class Job:
         limits_mode: "controller" (the default: the robot's speed and acceleration limits are also
             within the controller's command limits, robot.toml [controller] stream_*) or "physics"
             (the physics model's limits alone); see job.checks.keep_limits.
+        path_program: also write the plan in the thesis's form (DENSO: ``<name>_PATH``, every planned
+            node passed with ``@P``; ``--no-path-program`` / job file ``[program] path_program``).
     """
 
     robot: Any
@@ -227,6 +229,7 @@ class Job:
     source: str = "command line"
     report: bool = True
     limits_mode: str = "controller"
+    path_program: bool = True
 
 
 # ============================================================================ planning

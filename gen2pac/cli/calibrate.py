@@ -39,7 +39,8 @@ def calibrate(robot_name, urdf, target, out, fit_csv, params_out, controller_par
     """
     from pathlib import Path
 
-    from gen2pac.workflow.calibrate import CAL_START_INDEX, DRIVER_NAME, FAMILIES, calibration_files, fit, params_toml, read_times
+    from gen2pac.workflow.calibrate import CAL_START_INDEX, DRIVER_NAME, FAMILIES, calibration_files
+    from gen2pac.workflow.fit import fit, params_toml, read_times, row_target
     from gen2pac.execution.params import load_params
     from gen2pac.errors import UserError
     from gen2pac.output.folder import check_destination, write_folder
@@ -67,10 +68,14 @@ def calibrate(robot_name, urdf, target, out, fit_csv, params_out, controller_par
     if start_index is not None:
         raise UserError("--start-index goes with --out (the numbers of the programs written); --fit reads times")
     rows = read_times(fit_csv)
-    tgts = {r["file"].split("/", 1)[0] for r in rows}
-    if len(tgts) != 1 or not tgts <= set(FAMILIES):
-        raise UserError(f"{fit_csv}: the file column names {sorted(tgts)}; a times.csv holds one target's programs")
+    tgts = {row_target(r) for r in rows}
+    if target is None and (len(tgts) != 1 or not tgts <= set(FAMILIES)):
+        raise UserError(f"{fit_csv}: the file column names programs in the folders {sorted(tgts)}; a times.csv holds "
+                        f"one target's programs, each in a folder named after its target ({', '.join(FAMILIES)}), "
+                        "or give --target")
     tgt = target or tgts.pop()
+    if tgt not in FAMILIES:
+        raise UserError(f"--target {tgt!r}: calibration programs exist for {', '.join(FAMILIES)}")
     dest = Path(params_out) if params_out else Path(fit_csv).parent / "controller.toml"
     if dest.exists() and not force:
         raise UserError(f"--params-out {str(dest)!r} exists; add --force to replace it or choose another file")
@@ -82,8 +87,16 @@ def calibrate(robot_name, urdf, target, out, fit_csv, params_out, controller_par
     p = result.params
     click.echo("  fitted: ptp_accel_deg_s2 = [" + ", ".join(f"{math.degrees(x):.1f}" for x in p.accel) + "]")
     click.echo("          ptp_decel_deg_s2 = [" + ", ".join(f"{math.degrees(x):.1f}" for x in p.decel) + "]")
-    click.echo(f"          settle_s = {p.settle_s:.4f}" + ("" if result.chains_measured else
-                                                          " (no pass-motion chain measured: deceleration = acceleration)"))
+    if result.mode == "one factor":
+        click.echo(f"          settle_s = {p.settle_s:.4f} (kept)")
+        click.echo("  no calibration-set program measured: one factor on every axis' acceleration"
+                   + (" and the deceleration ratio" if result.chains_measured else "")
+                   + f" fitted to {len(rows)} time{'s' if len(rows) != 1 else ''}; measure the calibration set "
+                   "(--out DIR) for each axis and the settling time")
+    else:
+        click.echo(f"          settle_s = {p.settle_s:.4f}" + ("" if result.chains_measured else
+                                                              " (no pass-motion program measured: deceleration = "
+                                                              "acceleration)"))
     if result.kept:
         click.echo(f"  kept: {', '.join(result.kept)} (no measured program moves them): their figures are those of "
                    f"{params.origin}")

@@ -57,6 +57,9 @@ from gen2pac.cli.common import handle_errors
 @click.option("--dt", type=float, default=0.008, show_default=True, help="trajectory.csv sample period, s (8 ms: DENSO b-CAP slave mode).")
 @click.option("--degrees", is_flag=True, help="Also write trajectory_deg.csv in controller degrees.")
 @click.option("--no-report", "no_report", is_flag=True, help="Do not write report.html (the page to look at).")
+@click.option("--no-path-program", "no_path_program", is_flag=True,
+              help="DENSO targets: do not write <name>_PATH, the plan as the thesis wrote it (every planned node "
+                   "with @P, @E at the goal), written beside the chosen program to time both in ArmPlayerPlus.")
 @click.option("--population", type=int, default=40, show_default=True, help="GA population size.")
 @click.option("--generations", type=int, default=80, show_default=True, help="GA generations.")
 @click.option("--crossover", type=click.Choice(["average", "discrete", "point"]), default="average", show_default=True,
@@ -124,6 +127,8 @@ def summary_lines(robot, plans, plan_data: dict, method: str, out_path, quiet: b
     ex = plan_data["execution"]
     for name, e in ex.items():
         for prog, pe in e.get("programs", {}).items():
+            if pe.get("role") == "thesis_form":  # the plan as the thesis wrote it, not chosen: no warning
+                continue
             legs_off = [leg for leg in pe["legs"] if leg["off_plan"]]
             if legs_off:
                 lines.append(f"warning: {name} {prog}: the forced program (--points) no longer follows the planned "
@@ -166,8 +171,13 @@ def summary_lines(robot, plans, plan_data: dict, method: str, out_path, quiet: b
                  f"{inputs:.3f} s of input waits") if inputs else ""
         lines.insert(1 + len([x for x in lines[1:] if not x.startswith("warning:")]),
                      f"  {name}: predicted {e['predicted_s']:.3f} s ({e['program']}, {e['points']} motion"
-                     f"{'s' if e['points'] != 1 else ''}{waits}), naive one-move program "
-                     f"{e['naive_predicted_s']:.3f} s (gen2pac's virtual controller{est})")
+                     f"{'s' if e['points'] != 1 else ''}{waits}), naive one-move program {e['naive_predicted_s']:.3f} s "
+                     f"(gen2pac's virtual controller{est})")
+        paths = [(prog, pe) for prog, pe in e.get("programs", {}).items() if pe.get("role") == "thesis_form"]
+        for prog, pe in paths:
+            lines.insert(1 + len([x for x in lines[1:] if not x.startswith("warning:")]),
+                         f"  {name}: {prog} (the plan as the thesis wrote it: every planned node with @P) predicted "
+                         f"{pe['predicted_s']:.3f} s; time both in ArmPlayerPlus (README.txt)")
     return lines
 
 

@@ -95,6 +95,8 @@ JOB_SCHEMA = Table((
                                                                                  "(default 0.008)"),
         Key("degrees_csv", Bool(), doc="also write trajectory_deg.csv"),
         Key("report", Bool(), doc="write report.html (default true)"),
+        Key("path_program", Bool(), doc="DENSO targets: also write NAME_PATH, the plan as the thesis wrote it "
+                                        "(every planned node with @P; default true; as --no-path-program)"),
     )), doc="How the programs are written."),
 ))
 
@@ -303,7 +305,7 @@ def load_job(path: str | Path, *, robot_override=None, targets: tuple[str, ...] 
               start_index=pg.get("start_index", 10), degrees_csv=bool(pg.get("degrees_csv", False)),
               controller_params=params, path_tolerance_deg=float(pg.get("path_tolerance_deg", 1.0)),
               point_table={n: points.deg[n] for n in points.deg}, source=str(path), report=bool(pg.get("report", True)),
-              limits_mode=pl.get("limits", "controller"))
+              limits_mode=pl.get("limits", "controller"), path_program=bool(pg.get("path_program", True)))
     job, note = keep_limits(job)
     return job, warnings + ([note] if note else [])
 
@@ -349,6 +351,8 @@ def dump_job(job: Job, header: str = "") -> str:
     planner += [] if job.limits_mode == "controller" else [f"limits = {_toml_value(job.limits_mode)}"]
     if planner:
         lines += ["", "[planner]", *planner]
+    if not job.path_program:
+        lines += ["", "[program]", "path_program = false"]
     for leg in job.legs:
         lines += ["", "[[moves]]", f"to = {_toml_value(leg.goal_name)}"]
         if leg.via_names:

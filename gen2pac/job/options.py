@@ -129,6 +129,8 @@ def job_from_options(opts: dict, given: set[str]) -> tuple[Job, list[str]]:
     if not opts.get("job") or "limits" in given:  # a job file's [planner] limits, unless --limits is typed
         job, note = keep_limits(job, opts.get("limits") or "controller")
         notes += [note] if note else []
+    if opts.get("no_path_program"):
+        job = replace(job, path_program=False)
     from gen2pac.targets import TARGETS
 
     tgts = [TARGETS[n] for n in job.targets]

@@ -19,7 +19,11 @@ STREAMED_MODEL = ("none: a sampled trajectory; a controller that follows it samp
 
 
 def execution_dict(program: Program, choices: dict[str, tuple]) -> dict:
-    """``execution``: per target, planned, predicted and naive times (s) and the chosen programs."""
+    """``execution``: per target, planned, predicted and naive times (s) and the programs: at the top
+    the fastest of those its virtual controller chose, ``programs`` every program written, each with
+    its ``role`` ("chosen", or "thesis_form": the plan in the thesis's form, written to be measured) and,
+    where the family times it, ``repeat_run_predicted_s`` (a run right after another run, the move
+    back to the start included: what times.csv asks the user to measure)."""
     out = {}
     for name, progs in choices.items():
         if not progs:
@@ -44,9 +48,14 @@ def execution_dict(program: Program, choices: dict[str, tuple]) -> dict:
                           "slower_than_naive": c.slower_than_naive, "off_plan": c.off_plan}
                          for c in pc.legs],
                 "motions": [r.as_dict() for r in pc.prediction.motions],
+                "role": pc.role,
             }
-        best = min(entries, key=lambda k: entries[k]["predicted_s"])
-        out[name] = {**{k: v for k, v in entries[best].items() if k not in ("legs", "motions", "assumptions")},
+            if pc.repeat_s is not None:
+                entries[pc.name]["repeat_run_predicted_s"] = round(pc.repeat_s, 6)
+        chosen = [k for k, pc in zip(entries, progs) if pc.role == "chosen"]
+        best = min(chosen, key=lambda k: entries[k]["predicted_s"])
+        top = ("legs", "motions", "assumptions", "role", "repeat_run_predicted_s")
+        out[name] = {**{k: v for k, v in entries[best].items() if k not in top},
                      "program": best, "programs": entries}
     return out
 

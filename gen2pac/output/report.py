@@ -156,6 +156,11 @@ def report_html(job, plans, plan: dict, cycle) -> bytes:
         est = "ESTIMATED controller parameters" if e["parameters_estimated"] else "given controller parameters"
         rows.append([f"predicted on {t} ({e['program']})", f"{e['predicted_s']:.3f}",
                      f"naive program {e['naive_predicted_s']:.3f} s; {est}"])
+        for name, pe in e["programs"].items():
+            if pe.get("role") == "thesis_form":
+                rows.append([f"predicted on {t} ({name})", f"{pe['predicted_s']:.3f}",
+                             "the plan as the thesis wrote it (every planned node with @P), to time beside "
+                             f"{e['program']}"])
     for t, e in ex.items():
         if not e.get("programs"):
             rows.append([f"{t}", f"{e['predicted_s']:.3f}", "the planned trajectory, for a controller that follows "

@@ -28,7 +28,10 @@ class Target:
         name: the ``--target`` value.
         folder: output sub-folder, and template folder under ``templates/``.
         description: one line for ``gen2pac targets``.
-        files: (template file, output file name pattern with ``{name}``) pairs.
+        files: (template file, output file name pattern) pairs; the pattern is filled from the
+            template context (``{name}``, or another key the target's context sets, e.g.
+            ``{path_name}``). A third element names a context key: the file is written only when
+            that key is true (a program the user may leave out).
         encoding, newline: of the emitted text files.
         decimals: fixed decimals of joint angles (degrees).
         name_pattern, name_max: the rule for program names; reserved: names the language reserves.
@@ -49,7 +52,7 @@ class Target:
     name: str
     folder: str
     description: str
-    files: tuple[tuple[str, str], ...]
+    files: tuple[tuple[str, ...], ...]
     encoding: str
     newline: str
     decimals: int
@@ -169,11 +172,13 @@ def render(target: Target, ctx: dict) -> dict[str, bytes]:
     """Render every file of ``target``; returns {file name: encoded bytes}."""
     env = _env()
     out: dict[str, bytes] = {}
-    for tmpl, pattern in target.files:
+    for tmpl, pattern, *when in target.files:
+        if when and not ctx.get(when[0]):
+            continue
         text = env.get_template(f"{target.folder}/{tmpl}").render(**ctx)
         text = text.replace("\r\n", "\n").replace("\n", target.newline)
         try:
-            out[pattern.format(name=ctx["name"])] = text.encode(target.encoding)
+            out[pattern.format_map(ctx)] = text.encode(target.encoding)
         except UnicodeEncodeError as exc:  # a bug: user text is sanitised before it gets here
             raise UserError(f"{target.name}: output is not {target.encoding}: {exc}") from None
     return out

@@ -93,12 +93,15 @@ class EmitOptions:
         params: its ControllerParams.
         path_tolerance_deg: how far a chosen program's predicted motion may stray from the plan.
         forced: the program points were forced (``--points``): emit them all, do not choose.
+        path_program: also write the plan in the thesis's form where the family has one (DENSO: a
+            second program passing every planned node with ``@P``; ``--no-path-program``: False).
     """
 
     robot: object
     params: object
     path_tolerance_deg: float
     forced: bool = False
+    path_program: bool = True
 
 
 @dataclass(frozen=True)
@@ -109,6 +112,11 @@ class ProgramChoice:
         name: the program's name; legs: per-leg choices; source: the family's program
             (statements) as written; prediction / naive: the whole program and its naive variant
             timed by the virtual controller; model: the model's name.
+        repeat_s: the predicted time of a run that starts where the run before it ended (what a
+            user measures running the program twice in a row), None where the family does not say.
+        role: "chosen" (the virtual controller's pick among the candidates) or "thesis_form" (the plan
+            written in the thesis's form, every planned node a pass point, for measuring the
+            pass-motion model; never the target's fastest program by choice).
     """
 
     name: str
@@ -118,6 +126,8 @@ class ProgramChoice:
     naive: object
     model: str
     notes: tuple[tuple[int, str], ...] = ()  # (statement index, comment to write before it)
+    role: str = "chosen"
+    repeat_s: float | None = None  # a run right after another run of it (second_run_s), if the family times it
 
     @property
     def points(self) -> int:
@@ -169,6 +179,17 @@ def chains(n_points: int, keep: Sequence[int] = ()) -> list[tuple[int, ...]]:
             seen.add(t)
             out.append(t)
     return out
+
+
+def second_run_s(cycle_s: Callable[[object], float], prog) -> float:
+    """The time of the second of two runs of ``prog`` in a row: ``cycle_s`` (a family's
+    prediction, from rest at the program's first target) of the statements twice, less once. The
+    second run starts where the first ended, so a move back to the start is timed too (zero for a
+    program that ends where it starts, as the calibration programs do)."""
+    from dataclasses import replace
+
+    twice = replace(prog, statements=list(prog.statements) * 2)
+    return cycle_s(twice) - cycle_s(prog)
 
 
 def deviation_deg(pred: Prediction, distance: PathDistance) -> float:

@@ -23,26 +23,33 @@ hides more of the deceleration). Any subset can be measured: the fit uses the ro
 The fit (:func:`fit`) is least squares on the relative residuals ``predicted / measured - 1``, the
 predictions made by the family's virtual controller on the programs as written (read back from
 their text), over ``log a_j`` (one per axis), ``log(d / a)`` (one ratio for every axis) and
-``settle_s``. Without a measured pass-motion program the ratio stays 1. Only what the measured
-programs involve is fitted: an axis no measured program moves keeps its acceleration and
+``settle_s``. Without a measured pass-motion program (one whose motions overlap) the ratio stays 1.
+Only what the measured programs involve is fitted: an axis no measured program moves keeps its acceleration and
 deceleration from the start parameters (the provenance says which were fitted, which kept), and
 a set of times that cannot tell the fitted figures apart (rank-deficient Jacobian, e.g. one time
 for an acceleration and the settling time) is refused, naming them. The written file is checked
 against the schema, so plan and simulate accept it.
+
+A times.csv row may also name any program file (its ``file`` relative to the times.csv's folder):
+the DENSO output of ``gen2pac plan`` writes ``times.csv`` beside the chosen program and the path
+program (the plan as the thesis wrote it, every node with ``@P``), and these rows are read from
+their files and timed as the second of two runs in a row, the way README.txt asks the user to
+measure them. Beside calibration-set rows they take part in the fit above (their residuals test
+the pass-motion model on the plan); alone, the fit has one factor on every axis' acceleration and,
+with pass motion, the deceleration ratio (two times, two figures), the settling time kept. The
+target of a row is the folder that holds its file.
 """
 
 from __future__ import annotations
 
 import csv
 import io
-import math
-from dataclasses import dataclass, replace
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
 
-from gen2pac.execution.params import ControllerParams
 from gen2pac.errors import UserError
+from gen2pac.execution.params import ControllerParams
 
 LENGTHS_DEG = (5.0, 15.0, 45.0)
 SPEEDS = (100, 50, 25)  # exact moves
@@ -227,7 +234,8 @@ def read_back(target: str, files: dict[str, bytes], name: str):
     return read_rapid(files[name + ".mod"], name + ".mod")
 
 
-def predict(target: str, prog, robot, params: ControllerParams) -> float:
+def prediction(target: str, prog, robot, params: ControllerParams):
+    """The family's virtual controller on ``prog``: its Prediction."""
     fam = FAMILIES[target]
     if fam == "denso":
         from gen2pac.targets.denso.controller import predict as run
@@ -235,7 +243,11 @@ def predict(target: str, prog, robot, params: ControllerParams) -> float:
         from gen2pac.targets.kuka.controller import predict as run
     else:
         from gen2pac.targets.abb.controller import predict as run
-    return run(prog, robot, params).cycle_s
+    return run(prog, robot, params)
+
+
+def predict(target: str, prog, robot, params: ControllerParams) -> float:
+    return prediction(target, prog, robot, params).cycle_s
 
 
 def check_start_index(target: str, robot, start_index: int) -> tuple[int, int]:
@@ -289,179 +301,3 @@ def calibration_files(robot, target: str, params: ControllerParams,
         main_axis=robot.controller_names[0], points=f"{prefix}{first}..{prefix}{last}", driver=DRIVER_NAME,
         driver_file=DRIVER_NAME + ext, example=f"{rows[0][0]},{rows[0][1]},,,", **facts).encode("ascii")
     return files
-
-
-# ---------------------------------------------------------------------------- fitting
-@dataclass(frozen=True)
-class FitResult:
-    params: ControllerParams
-    rows: list[dict]  # per program: name, measured_s, predicted_s (fitted), residual
-    rms: float
-    chains_measured: bool
-    kept: tuple[str, ...] = ()  # axes whose figures were kept from the start parameters
-
-
-def read_times(path: str | Path) -> list[dict]:
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise UserError(f"--fit {str(p)!r}: cannot read it ({exc.strerror or exc})") from None
-    reader = csv.DictReader(io.StringIO(text))
-    if reader.fieldnames is None or not set(TIMES_HEADER) <= set(reader.fieldnames):
-        raise UserError(f"{p}: not a gen2pac times.csv; its header must hold {', '.join(TIMES_HEADER)}")
-    rows = []
-    for lineno, row in enumerate(reader, start=2):
-        cell = (row.get("measured_s") or "").strip()
-        if not cell:
-            continue
-        try:
-            t = float(cell)
-        except ValueError:
-            raise UserError(f"{p}:{lineno}: measured_s {cell!r} is not a number of seconds") from None
-        if not (math.isfinite(t) and t > 0):
-            raise UserError(f"{p}:{lineno}: measured_s {cell!r}: give the measured cycle time in seconds, > 0")
-        rows.append({"program": row["program"], "file": row["file"], "measured_s": t, "line": lineno})
-    if not rows:
-        raise UserError(f"{p}: no measured_s filled in; measure the programs (README.txt) and write the seconds")
-    return rows
-
-
-BOUND_DECADES = 3.0  # a fitted acceleration stays within 10**3 of its prior either way
-RANK_TOL = 1e-7  # singular values below this fraction of the largest: not determined
-
-
-def _jacobian(residuals, x: np.ndarray) -> np.ndarray:
-    """Forward differences of ``residuals`` at ``x`` (steps of 1e-5 in the log parameters)."""
-    r0 = residuals(x)
-    cols = []
-    for k in range(len(x)):
-        h = 1e-5 * max(1.0, abs(x[k]))
-        xk = x.copy()
-        xk[k] += h
-        cols.append((residuals(xk) - r0) / h)
-    return np.column_stack(cols) if cols else np.zeros((len(r0), 0))
-
-
-def _undetermined(jac: np.ndarray, labels: list[str]) -> list[str] | None:
-    """The parameters the measurements cannot tell apart (the largest components of the
-    direction the times do not see), or None if the Jacobian has full column rank."""
-    if jac.shape[1] == 0:
-        return None
-    norms = np.linalg.norm(jac, axis=0)
-    scaled = jac / np.where(norms > 0, norms, 1.0)
-    s, vt = np.linalg.svd(scaled, full_matrices=False)[1:]
-    if jac.shape[0] >= jac.shape[1] and s[-1] > RANK_TOL * s[0] and np.all(norms > 0):
-        return None
-    if np.any(norms == 0):
-        return [labels[k] for k in np.flatnonzero(norms == 0)]
-    v = np.abs(vt[-1])
-    return [labels[k] for k in np.flatnonzero(v > 0.2 * v.max())]
-
-
-def fit(robot, target: str, measured: list[dict], start: ControllerParams, where: str = "times.csv") -> FitResult:
-    """Least squares (module docstring) from ``start``, over the figures the measured programs
-    involve: an axis' acceleration only if a measured program moves that axis, the deceleration
-    ratio only if a measured program has pass motion; every other figure keeps its value in
-    ``start``. A fit whose measurements cannot tell its figures apart (the Jacobian of the
-    residuals is rank deficient) is refused, naming them; a fitted acceleration that runs to the
-    bound (10**BOUND_DECADES from its prior) too."""
-    from scipy.optimize import least_squares
-
-    progs = {p.name: p for p in calibration_set(robot)}
-    readback = []
-    for row in measured:
-        if row["program"] not in progs:
-            raise UserError(f"{where}:{row['line']}: program {row['program']!r} is not in {robot.name}'s calibration set "
-                            "(made for another robot?)")
-        pf = render_program(target, progs[row["program"]], robot)
-        readback.append((row, read_back(target, pf, row["program"])))
-    n = robot.dof
-    names = list(robot.controller_names)
-    used = [progs[r["program"]] for r in measured]
-    moved = [j for j in range(n) if any(abs(p[j] - u.points[0][j]) > 0 for u in used for p in u.points)]
-    chains = any(m.mode == "P" for u in used for m in u.motions)
-    # the free parameters: log a_j of the moved axes, log(d / a) with pass motion, settle_s
-    labels = [f"{names[j]}'s acceleration" for j in moved] + (["the deceleration ratio"] if chains else []) + ["settle_s"]
-    ratio0 = math.log(float(np.mean(start.decel[moved] / start.accel[moved]))) if (chains and moved) else 0.0
-    x0 = np.concatenate([np.log(start.accel[moved]), [ratio0] if chains else [], [start.settle_s]])
-
-    def params_of(x) -> ControllerParams:
-        acc, dec = start.accel.copy(), start.decel.copy()
-        acc[moved] = np.exp(x[:len(moved)])
-        dec[moved] = acc[moved] * (math.exp(x[len(moved)]) if chains else 1.0)
-        return replace(start, accel=acc, decel=dec, settle_s=float(x[-1]))
-
-    def residuals(x):
-        p = params_of(x)
-        return np.array([predict(target, prog, robot, p) / row["measured_s"] - 1.0 for row, prog in readback])
-
-    def refuse(which: list[str], why: str):
-        raise UserError(
-            f"{where}: {why} {' and '.join(which) if len(which) < 3 else ', '.join(which)} from the {len(measured)} "
-            f"measured time{'s' if len(measured) != 1 else ''}; measure more programs of the set (README.txt): "
-            "exact moves of several lengths and speeds on each axis you fit, and a pass-motion program for the "
-            "deceleration")
-
-    bad = _undetermined(_jacobian(residuals, x0), labels)
-    if bad:
-        refuse(bad, "cannot determine")
-    lo = np.concatenate([x0[:len(moved)] - BOUND_DECADES * math.log(10.0), [-3.0] if chains else [], [0.0]])
-    hi = np.concatenate([x0[:len(moved)] + BOUND_DECADES * math.log(10.0), [3.0] if chains else [], [5.0]])
-    sol = least_squares(residuals, np.clip(x0, lo + 1e-9, hi - 1e-9), bounds=(lo, hi), x_scale="jac", xtol=1e-10,
-                        ftol=1e-12, gtol=1e-12)
-    at_bound = [labels[k] for k in range(len(moved)) if min(sol.x[k] - lo[k], hi[k] - sol.x[k]) < 1e-6]
-    if at_bound:
-        refuse(at_bound, f"the times put {'this figure' if len(at_bound) == 1 else 'these figures'} more than "
-                         f"10^{BOUND_DECADES:g} times away from {start.origin or 'the prior'}: cannot determine")
-    bad = _undetermined(_jacobian(residuals, sol.x), labels)
-    if bad:
-        refuse(bad, "cannot determine")
-    fitted = params_of(sol.x)
-    kept = [names[j] for j in range(n) if j not in moved]
-    fit_on = ", ".join(names[j] for j in moved)
-    keep = f"; {', '.join(kept)} kept from {start.origin} (no measured program moves them)" if kept else ""
-    prov = {"ptp_accel_deg_s2": f"fitted on {fit_on} by gen2pac calibrate to {len(measured)} measured times ({where})"
-                                + keep,
-            "ptp_decel_deg_s2": (f"fitted on {fit_on}: the acceleration times one deceleration ratio fitted on the "
-                                 "pass-motion programs" if chains else
-                                 f"fitted on {fit_on}: taken equal to the fitted acceleration (no pass-motion program "
-                                 "measured)") + keep,
-            "settle_s": "fitted"}
-    fitted = replace(fitted, estimated=bool(kept) and start.estimated, provenance=prov,
-                     origin=f"gen2pac calibrate --fit {where}")
-    res = residuals(sol.x)
-    rows = [{"program": row["program"], "measured_s": row["measured_s"],
-             "predicted_s": row["measured_s"] * (1.0 + r), "residual": float(r)} for (row, _), r in zip(readback, res)]
-    return FitResult(fitted, rows, float(np.sqrt(np.mean(res**2))), chains, tuple(kept))
-
-
-def params_toml(result: FitResult, robot) -> bytes:
-    """The fitted parameters as a ``--controller-params`` file; checked against the schema before
-    it is returned (a figure that would be refused is an error here, not in plan)."""
-    import tomllib
-
-    from gen2pac.execution.params import _check
-
-    p = result.params
-
-    def num(v: float) -> str:
-        return f"{v:.1f}" if abs(v) >= 100.0 else f"{v:.4g}"
-
-    def arr(x):
-        return "[" + ", ".join(num(math.degrees(float(v))) for v in x) + "]"
-
-    def q(s: str) -> str:
-        return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
-
-    lines = [f"# Controller parameters of the {robot.title}, fitted by gen2pac calibrate",
-             f"# (rms residual {100 * result.rms:.2f} % over {len(result.rows)} measured programs"
-             + (f"; {', '.join(result.kept)} kept as they were)." if result.kept else ")."),
-             "# Use: gen2pac plan --controller-params THIS_FILE (or gen2pac simulate --controller-params).",
-             "[controller]", f"ptp_accel_deg_s2 = {arr(p.accel)}", f"ptp_decel_deg_s2 = {arr(p.decel)}",
-             f"settle_s = {p.settle_s:.4f}", f"estimated = {'true' if p.estimated else 'false'}", "",
-             "[controller.provenance]"]
-    lines += [f"{k} = {q(v)}" for k, v in p.provenance.items()]
-    text = "\n".join(lines) + "\n"
-    _check(tomllib.loads(text)["controller"], robot.dof, "the fitted parameters")  # never write what plan refuses
-    return text.encode("ascii", errors="replace")

@@ -35,7 +35,8 @@ def choose_programs(job: Job, program: Program, targets: Sequence[Target]) -> di
     from gen2pac.targets.choice import EmitOptions
 
     # the virtual controllers run PTP programs: the streaming command limits do not bind them
-    options = EmitOptions(job.robot.physics_only(), job_params(job), job.path_tolerance_deg, forced=job.points is not None)
+    options = EmitOptions(job.robot.physics_only(), job_params(job), job.path_tolerance_deg,
+                          forced=job.points is not None, path_program=job.path_program)
     done: dict[object, tuple] = {}
     out = {}
     for tg in targets:

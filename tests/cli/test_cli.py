@@ -24,7 +24,8 @@ def vs_out(default_project):
 
 def test_main_job_writes_wincaps_project(vs_out):
     d = vs_out / "denso-rc7"
-    assert sorted(p.name for p in d.iterdir()) == ["GAMOVE.pac", "GAMOVE_JT.pac", "README.txt", "jtable.csv"]
+    assert sorted(p.name for p in d.iterdir()) == ["GAMOVE.pac", "GAMOVE_JT.pac", "GAMOVE_PATH.pac", "README.txt",
+                                                   "jtable.csv", "times.csv"]
     assert sorted(p.name for p in vs_out.iterdir() if p.is_file()) == [".gen2pac-output", "plan.json", "report.html",
                                                                       "trajectory.csv"]
     motion = (d / "GAMOVE.pac").read_bytes()

@@ -298,6 +298,9 @@ def test_chosen_programs_are_never_predicted_slower_than_the_naive_one(name):
         _files, plan = render(job, plan_job(job))
         for t in targets:
             for prog, e in plan["execution"][t]["programs"].items():
+                if e["role"] == "thesis_form":  # the plan as the thesis wrote it: written to be measured, not chosen
+                    assert t.startswith("denso-") and prog == "GAMOVE_PATH"
+                    continue
                 assert e["predicted_s"] <= e["naive_predicted_s"] + 1e-9, (name, t, prog, e)
                 for leg in e["legs"]:
                     assert not leg["slower_than_naive"]
@@ -313,7 +316,7 @@ def test_simulate_reads_back_every_golden_program_with_the_emitters_prediction(t
     for job in JOBS:
         plan = job_plan(job)
         sims, _robot, _params, _ = simulate(GOLDEN / job, robot_name=JOBS[job]["robot"])
-        assert len(sims) == 5  # rc7, rc8, two KRL programs, RAPID (the cell's among them)
+        assert len(sims) == 7  # rc7 and rc8 each with its path program, two KRL programs, RAPID
         for s in sims:
             rec = plan["execution"][s.target]["programs"][s.name]
             assert abs(s.prediction.cycle_s - rec["predicted_s"]) <= 1e-6, (job, s.path.name)
@@ -340,6 +343,10 @@ def test_the_default_denso_program_is_predicted_no_slower_than_one_move(tmp_path
                          "".join(f"J{n} = ({', '.join(map(str, v))})\n" for n, v in prog.points.items())), "n.pac")
     assert emitted <= denso.predict(naive, robot, params).cycle_s + 1e-9
     assert denso.predict(old, robot, params).cycle_s > 1.5 * emitted
+    # the path program written beside it is that old chain: the plan as the thesis wrote it
+    path = read_pac_project(files, "GAMOVE_PATH.pac")
+    assert [m.key for m in path.moves] == [m.key for m in old.moves]
+    assert denso.predict(path, robot, params).cycle_s == pytest.approx(denso.predict(old, robot, params).cycle_s)
 
 
 # ----------------------------------------------------------------------------- range ends as written (issue 20 item 7)

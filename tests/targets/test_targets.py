@@ -34,7 +34,7 @@ from program_checks import KRL_HEADER, _code, check_krl_pair, run_rapidchecker  
 NAME = "GAMOVE"
 NEW_TARGETS = ("denso-rc8", "kuka-krc4", "abb-irc5")
 EXPECTED_FILES = {
-    "denso-rc8": {f"{NAME}.pcs", "jtable.csv", "README.txt"},
+    "denso-rc8": {f"{NAME}.pcs", f"{NAME}_PATH.pcs", "jtable.csv", "times.csv", "README.txt"},
     "kuka-krc4": {f"{NAME}.src", f"{NAME}.dat", f"{NAME}_S.src", f"{NAME}_S.dat", "README.txt"},
     "abb-irc5": {f"{NAME}.mod", "README.txt"},
 }
@@ -141,7 +141,7 @@ RESERVED = {
     "kuka-krc4": ["PTP", "def", "DEFDAT", "SPTP", "TIME_BLOCK", "XP10", "xp3", "BAS"],
     "abb-irc5": ["MODULE", "proc", "ENDMODULE", "main", "jt10", "MoveAbsJ", "tool0"],
 }
-LONGEST_OK = {"denso-rc8": 64, "kuka-krc4": 22, "abb-irc5": 32}
+LONGEST_OK = {"denso-rc8": 59, "kuka-krc4": 22, "abb-irc5": 32}
 
 
 @pytest.mark.parametrize("target", NEW_TARGETS)

@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from gen2pac.workflow.calibrate import calibration_set, fit, read_back, render_program
+from gen2pac.workflow.calibrate import calibration_set, read_back, render_program
 from gen2pac.workflow.calibrate import predict as cal_predict
+from gen2pac.workflow.fit import fit
 from gen2pac.cli import main
 from gen2pac.execution.params import load_params
 from gen2pac.model.robot import load_robot
@@ -141,7 +142,7 @@ def test_a_fit_keeps_the_prior_figures_of_axes_no_measured_program_moves(vs, tmp
     assert "fitted" in prov and "J1, J2, J4, J6" in prov and "J3, J5 kept" in prov, prov
     assert "J3, J5 kept" in res.params.provenance["ptp_decel_deg_s2"]
     assert res.params.estimated is True  # J3 and J5 are still the robot.toml estimates
-    from gen2pac.workflow.calibrate import params_toml
+    from gen2pac.workflow.fit import params_toml
 
     path = tmp_path / "few.toml"
     path.write_bytes(params_toml(res, vs))
@@ -238,7 +239,7 @@ def test_the_driver_runs_every_program_twice_and_prints_fit_readable_lines(sets,
     controller's own timer and prints it as a times.csv line that --fit reads."""
     import re
 
-    from gen2pac.workflow.calibrate import read_times
+    from gen2pac.workflow.fit import read_times
 
     robot, files = sets[target]
     driver = files[f"{target}/{DRIVER[target]}"].decode("ascii")
@@ -279,3 +280,108 @@ def test_the_abb_driver_and_modules_pass_rapidchecker(sets, tmp_path):
     for i, name in enumerate(["CAL_RUN.mod", "CAL_rax_1_5_100.mod", "CAL_rax_1_CHAIN11_50.mod"]):
         res = run_rapidchecker(tmp_path / str(i), files[f"abb-irc5/{name}"].decode("ascii"), name)
         assert res.returncode == 0, res.stdout + res.stderr
+# ----------------------------------------------------------------------------- a plan's two programs
+def _plan_folder(tmp_path, target="denso-rc7"):
+    """A copy of the default job's golden DENSO folder: GAMOVE, GAMOVE_PATH and their times.csv."""
+    import shutil
+
+    from golden_jobs import GOLDEN
+
+    dest = tmp_path / "project" / target
+    shutil.copytree(GOLDEN / "vs6556g-default" / target, dest)
+    return dest
+
+
+def _measure(robot, target, folder, params, rel=""):
+    """times.csv's rows of ``folder`` with the times ``params`` predict for a repeat run."""
+    from gen2pac.workflow.fit import _program_timer
+
+    rows = list(csv.DictReader(io.StringIO((folder / "times.csv").read_text())))
+    for k, row in enumerate(rows):
+        time, _prog, _in = _program_timer(robot, target, dict(row, path=str(folder / row["file"]), line=k + 2), {},
+                                          "times.csv")
+        row["measured_s"] = f"{time(params):.6f}"
+        row["file"] = rel + row["file"]
+    return rows
+
+
+def _write(path, rows):
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=["program", "file", "description", "predicted_s", "measured_s"],
+                       lineterminator="\n")
+    w.writeheader()
+    w.writerows(rows)
+    path.write_text(buf.getvalue())
+
+
+def test_fit_of_the_plan_programs_alone_finds_one_factor_and_the_deceleration_ratio(vs, tmp_path):
+    """The README's two measured times (the chosen program and the path program) fitted: one factor
+    on every axis' acceleration and the deceleration ratio; the settling time kept."""
+    start = load_params(vs)
+    true = replace(start, accel=start.accel * 1.25, decel=start.accel * 1.25 * 0.8)
+    for target in ("denso-rc7", "denso-rc8"):
+        folder = _plan_folder(tmp_path / target, target)
+        _write(folder / "times.csv", _measure(vs, target, folder, true))
+        r = CliRunner().invoke(main, ["calibrate", "--robot", "vs6556g", "--fit", str(folder / "times.csv")])
+        assert r.exit_code == 0, r.output
+        assert "one factor on every axis' acceleration and the deceleration ratio fitted to 2 times" in r.output
+        assert "GAMOVE_PATH" in r.output
+        from gen2pac.execution.params import load_params as lp
+
+        fitted = lp(vs, folder / "controller.toml")
+        np.testing.assert_allclose(fitted.accel, true.accel, rtol=2e-3)  # the file holds 0.1 deg/s^2
+        np.testing.assert_allclose(fitted.decel, true.decel, rtol=2e-3)
+        assert fitted.settle_s == pytest.approx(start.settle_s)
+        assert "kept" in fitted.provenance["settle_s"] and "one factor" in fitted.provenance["ptp_accel_deg_s2"]
+
+
+def test_fit_of_the_chosen_program_alone_cannot_tell_deceleration_apart(vs, tmp_path):
+    start = load_params(vs)
+    folder = _plan_folder(tmp_path)
+    rows = _measure(vs, "denso-rc7", folder, replace(start, accel=start.accel * 0.9, decel=start.decel * 0.9))[:1]
+    res = fit(vs, "denso-rc7", [dict(rows[0], measured_s=float(rows[0]["measured_s"]), line=2,
+                                     path=str(folder / "GAMOVE.pac"))], start)
+    assert res.mode == "one factor" and not res.chains_measured
+    np.testing.assert_allclose(res.params.accel, start.accel * 0.9, rtol=1e-6)
+    np.testing.assert_allclose(res.params.decel / res.params.accel, start.decel / start.accel)
+
+
+@pytest.mark.slow
+def test_fit_takes_the_plan_programs_beside_the_calibration_set(vs, tmp_path):
+    """The README's test of the pass-motion model: the two rows appended to cal/times.csv, their
+    files given from cal/; with the model true, their residuals vanish with the others'."""
+    true = truth(vs)
+    folder = _plan_folder(tmp_path)
+    cal = tmp_path / "cal"
+    cal.mkdir()
+    rows = [{"program": m["program"], "file": m["file"] + ".pac", "description": "", "predicted_s": "",
+             "measured_s": f"{m['measured_s']:.6f}"} for m in measured_times(vs, "denso-rc7", true, 0.0)]
+    rows += _measure(vs, "denso-rc7", folder, true, rel="../project/denso-rc7/")
+    _write(cal / "times.csv", rows)
+    from gen2pac.workflow.fit import read_times, row_target
+
+    measured = read_times(cal / "times.csv")
+    assert {row_target(r) for r in measured} == {"denso-rc7"}
+    res = fit(vs, "denso-rc7", measured, load_params(vs), where=str(cal / "times.csv"))
+    assert res.mode == "per axis" and res.chains_measured
+    by = {r["program"]: r for r in res.rows}
+    assert abs(by["GAMOVE_PATH"]["residual"]) < 1e-5 and abs(by["GAMOVE"]["residual"]) < 1e-5
+    np.testing.assert_allclose(res.params.accel, true.accel, rtol=1e-4)
+
+
+def test_a_row_outside_the_set_needs_its_program_file(vs, tmp_path):
+    p = tmp_path / "times.csv"
+    p.write_text("program,file,description,predicted_s,measured_s\nMYPROG,denso-rc7/MYPROG.pac,d,1.0,1.2\n")
+    r = CliRunner().invoke(main, ["calibrate", "--robot", "vs6556g", "--fit", str(p)])
+    assert r.exit_code == 2, r.output
+    assert f"{p}:2: program 'MYPROG' is not in vs6556g's calibration set" in r.stderr
+    assert "'denso-rc7/MYPROG.pac' is not there" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    folder = _plan_folder(tmp_path)
+    p.write_text("program,file,description,predicted_s,measured_s\nGAMOVE,project/denso-rc7/GAMOVE.pac,d,1,1.2\n")
+    r = CliRunner().invoke(main, ["calibrate", "--robot", "vs6556g", "--target", "kuka-krc4", "--fit", str(p)])
+    assert r.exit_code == 2 and "is not a kuka-krc4 program" in r.stderr, r.output
+    assert (folder / "GAMOVE.pac").is_file()
+    # 1.2 s: faster than the move back to the start alone can be; not a silent absurd fit
+    r = CliRunner().invoke(main, ["calibrate", "--robot", "vs6556g", "--fit", str(p)])
+    assert r.exit_code == 2 and "cannot be matched: one factor on every axis' acceleration ran to its limit" in r.stderr
+    assert not (tmp_path / "controller.toml").exists()

@@ -7,13 +7,25 @@
   ``J[10] = J(...)`` and the moves, plus jtable.csv.
 
 Both: ASCII with CRLF line ends (as WINCAPS III's own files), ``MOVE P`` in joint space, ``@P``
-pass points and an ``@E`` exact stop at the goal, ``S=`` / ``Speed =`` per segment. The reader of
+pass points and an ``@E`` exact stop at the goal, ``S=`` / ``Speed =`` per segment. Both also
+write the plan in the thesis's form, ``{name}_PATH`` (:func:`path_name`; every planned node with
+``@P``; left out with ``--no-path-program``), and ``times.csv``: the programs to time in
+ArmPlayerPlus for ``gen2pac calibrate --fit``. The reader of
 both languages is :mod:`gen2pac.targets.denso.read`. Syntax sources: docs/syntax-sources.md.
 """
 
 from __future__ import annotations
 
 from gen2pac.targets.base import Target
+
+PATH_SUFFIX = "_PATH"
+
+
+def path_name(name: str) -> str:
+    """The path program's name: the job's name and ``_PATH`` (a job name is at most 64 - 5
+    characters, so it stays within DENSO's 64; the suffix holds ``_``, so it is never a reserved
+    word, and it differs from the J-table program's ``_JT``)."""
+    return name + PATH_SUFFIX
 
 
 def _choose(program, options):
@@ -62,7 +74,9 @@ RC7 = Target(
     files=(
         ("motion.pac.j2", "{name}.pac"),
         ("jtable.pac.j2", "{name}_JT.pac"),
+        ("path.pac.j2", "{path_name}.pac", "path_program"),
         ("jtable.csv.j2", "jtable.csv"),
+        ("times.csv.j2", "times.csv"),
         ("README.txt.j2", "README.txt"),
     ),
     **_DENSO_COMMON,
@@ -71,9 +85,9 @@ RC7 = Target(
     choose=_choose,
     io_signals="numbers",
     max_axes=6,  # an RC7 J value holds up to 6 joints
-    name_suffix_len=3,
-    name_rule="a letter, then letters, digits or _ (PAC naming convention), at most 61 characters "
-    "(the J-table program appends _JT, and names may have 64)",
+    name_suffix_len=len(PATH_SUFFIX),
+    name_rule="a letter, then letters, digits or _ (PAC naming convention), at most 59 characters "
+    "(the path program appends _PATH, the J-table program _JT, and names may have 64)",
 )
 
 RC8 = Target(
@@ -82,7 +96,9 @@ RC8 = Target(
     description="DENSO RC8 PacScript for WINCAPS III: one .pcs (J-table and moves), jtable.csv",
     files=(
         ("motion.pcs.j2", "{name}.pcs"),
+        ("path.pcs.j2", "{path_name}.pcs", "path_program"),
         ("jtable.csv.j2", "jtable.csv"),
+        ("times.csv.j2", "times.csv"),
         ("README.txt.j2", "README.txt"),
     ),
     **_DENSO_COMMON,
@@ -91,7 +107,9 @@ RC8 = Target(
     choose=_choose,
     io_signals="numbers",
     max_axes=8,  # an RC8 J value holds up to 8
-    name_rule="a letter, then letters, digits or _ (PacScript naming rule), at most 64 characters",
+    name_suffix_len=len(PATH_SUFFIX),
+    name_rule="a letter, then letters, digits or _ (PacScript naming rule), at most 59 characters (the path "
+    "program appends _PATH, and names may have 64)",
 )
 
 TARGETS = (RC7, RC8)

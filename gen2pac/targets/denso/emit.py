@@ -12,14 +12,24 @@ Candidates per leg, with the planned nodes of the J-table:
 The program: ``MOVE P, @E <first point>, S=20`` to reach the start (taken to be where the robot
 stands), then every leg's chosen motions. The numbers the controller model sees are the numbers
 as written (3 decimals, integer percentages), so reading the files back predicts the same.
+
+The path program (``<name>_PATH``, unless ``--no-path-program``): the plan in the thesis's form,
+the same start, then per leg every planned node of the J-table with ``@P`` at ``S=100`` and ``@E``
+at the leg's goal, the actions in place. It is not chosen: it is written so that its measured time
+beside the chosen program's tests the virtual controller's pass-motion model (README.txt,
+times.csv, ``gen2pac calibrate --fit``).
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from gen2pac.errors import UserError
 from gen2pac.targets.base import Target, execution_context, fmt, safe_text
-from gen2pac.targets.choice import Candidate, EmitOptions, ProgramChoice, chains, choose_leg, leg_note, naive_candidate
-from gen2pac.targets.denso import controller
+from gen2pac.targets.choice import (Candidate, EmitOptions, LegChoice, ProgramChoice, chains, choose_leg,
+                                    deviation_deg, leg_note, naive_candidate, second_run_s)
+from gen2pac.execution.engine import PathDistance
+from gen2pac.targets.denso import controller, path_name
 from gen2pac.targets.denso.read import PacMove, PacProgram, PacSetting, PacWait
 
 
@@ -105,15 +115,53 @@ def choose(program, options: EmitOptions) -> tuple[ProgramChoice, ...]:
         naive_body += leg_moves(program, leg, naive_candidate(leg)) + acts
     source = _source(program, table, body)
     pred = controller.predict(source, robot, params)
-    naive = controller.predict(_source(program, table, naive_body), robot, params)
-    return (ProgramChoice(program.name, tuple(legs), source, pred, naive, controller.MODEL, tuple(notes)),)
+    naive_source = _source(program, table, naive_body)
+    naive = controller.predict(naive_source, robot, params)
+    chosen = ProgramChoice(program.name, tuple(legs), source, pred, naive, controller.MODEL, tuple(notes))
+    chosen = replace(chosen, repeat_s=repeat_run_s(chosen, robot, params))
+    if not options.path_program:
+        return (chosen,)
+    return chosen, path_choice(program, options, table, legs, naive)
 
 
-def context_extra(target: Target, program, ctx: dict, choices: tuple[ProgramChoice, ...]) -> dict:
+PATH_REASON = "the plan in the thesis's form: every planned node with @P at S=100, @E at the goal"
+
+
+def path_candidate(leg) -> Candidate:
+    """Every node of ``leg`` as a pass point at 100 %, exact at the goal."""
+    return Candidate(tuple(range(len(leg.points))), {"mode": "P", "speed": "100"})
+
+
+def path_choice(program, options: EmitOptions, table, chosen_legs, naive) -> ProgramChoice:
+    """The path program (module docstring), timed like the chosen one (each leg alone from rest at
+    its start, and the whole program); ``naive`` is the chosen program's naive variant."""
+    robot, params = options.robot, options.params
+    name = path_name(program.name)
+    legs = []
+    body = [PacMove("E", program.points[0].number, program.approach_speed_pct)]
+    notes = []
+    for leg, chosen in zip(program.legs, chosen_legs):
+        cand = path_candidate(leg)
+        start = PacMove("E", program.points[leg.points[0]].number, 100)
+        pred = controller.predict(_source(program, table, [start, *leg_moves(program, leg, cand)]), robot, params)
+        dev = deviation_deg(pred, PathDistance(leg.path))
+        legs.append(LegChoice(leg.index, cand, pred.cycle_s, chosen.naive_s, dev, 1, PATH_REASON, pred))
+        notes.append((len(body), leg_note(program, leg, "J")))
+        body += leg_moves(program, leg, cand) + action_statements("denso", leg)
+    source = PacProgram(name=name, title=program.title, points=table, statements=body)
+    out = ProgramChoice(name, tuple(legs), source, controller.predict(source, robot, params), naive,
+                        controller.MODEL, tuple(notes), role="thesis_form")
+    return replace(out, repeat_s=repeat_run_s(out, robot, params))
+
+
+def repeat_run_s(choice: ProgramChoice, robot, params) -> float:
+    """The time of a run that starts where the run before it ended (the program run twice, the
+    second run timed): what a user measures in ArmPlayerPlus, the move back to the start included."""
+    return second_run_s(lambda prog: controller.predict(prog, robot, params).cycle_s, choice.source)
+
+
+def _body(choice: ProgramChoice) -> list[dict]:
     """The program's lines (moves, I/O, delays) with their predicted times as comments."""
-    if len(choices) != 1:
-        raise UserError(f"{target.name}: expected one controller choice, got {len(choices)} (a bug; report it)")
-    (choice,) = choices
     steps = [st for st in choice.source.statements if not isinstance(st, PacSetting)]
     records = choice.prediction.motions
     notes = dict(choice.notes)
@@ -135,4 +183,30 @@ def context_extra(target: Target, program, ctx: dict, choices: tuple[ProgramChoi
                          "comment": "predicted as already met"})
         else:
             body.append({"kind": st.kind.lower(), "io": str(st.io), "comment": ""})
-    return {"body": body, "x": execution_context(choice, program.duration_s)}
+    return body
+
+
+def context_extra(target: Target, program, ctx: dict, choices: tuple[ProgramChoice, ...]) -> dict:
+    """The chosen program's lines (``body``, ``x``); with the path program also its lines
+    (``path_body``, ``xp``) and name; ``times``: the rows of times.csv (each program's name, file,
+    what it is, and its predicted repeat run, the time ArmPlayerPlus measures)."""
+    roles = [c.role for c in choices]
+    if roles not in (["chosen"], ["chosen", "thesis_form"]):
+        raise UserError(f"{target.name}: expected the chosen program and optionally the path program, got {roles} "
+                        "(a bug; report it)")
+    chosen = choices[0]
+    path = choices[1] if len(choices) > 1 else None
+    suffix = ".pac" if target.name == "denso-rc7" else ".pcs"
+    times = [{"program": chosen.name, "file": chosen.name + suffix,
+              "description": f"the program gen2pac chose ({chosen.points} motion{'s' if chosen.points != 1 else ''} "
+                             "after the start)",
+              "predicted": f"{chosen.repeat_s:.4f}"}]
+    out = {"body": _body(chosen), "x": execution_context(chosen, program.duration_s), "path_program": path is not None,
+           "times": times}
+    if path is not None:
+        times.append({"program": path.name, "file": path.name + suffix,
+                      "description": f"the plan in the thesis's form: {path.points} planned nodes with @P at S=100 "
+                                     "and @E at the goal",
+                      "predicted": f"{path.repeat_s:.4f}"})
+        out.update(path_name=path.name, path_body=_body(path), xp=execution_context(path, program.duration_s))
+    return out

@@ -194,7 +194,7 @@ def test_resolve_targets(names, default):
         assert len({t.name for t in got}) == len(got)  # no repeats
         order = list(TARGETS)
         assert [order.index(t.name) for t in got] == sorted(order.index(t.name) for t in got)
-        if "all" in names:
+        if "all" in (names or [default]):  # no --target and a default of "all" (a job file's) is all too
             assert [t.name for t in got] == order
         else:
             assert {t.name for t in got} == set(names or [default])

@@ -1,7 +1,7 @@
-"""``gen2pac robots`` and ``gen2pac targets``: what is shipped."""
+"""``gen2pac robots`` and ``gen2pac targets``: what is shipped and what plug-ins add (with their
+package and version), and one line per plug-in that could not be loaded."""
 
 from __future__ import annotations
-
 
 import click
 
@@ -12,16 +12,21 @@ from gen2pac.cli.common import handle_errors
 @click.option("--debug", is_flag=True, help="Show tracebacks.")
 @handle_errors
 def robots(debug):
-    """List the shipped robots with their joint limits (estimated figures are marked)."""
+    """List the named robots (shipped and from plug-ins, with their package), their joint limits
+    (estimated figures are marked) and command limits; a plug-in that could not be loaded is listed
+    as broken, in one line."""
     import math
 
     from gen2pac.execution.params import load_params
+    from gen2pac.model.registry import broken, robot_sources
     from gen2pac.model.robot import format_deg, known_robots, load_robot
 
+    sources = robot_sources()
     for name in known_robots():
         r = load_robot(name=name)
         est = f"  [estimated: {', '.join(r.estimated)}]" if r.estimated else ""
-        click.echo(f"{r.name}: {r.title}, default target {r.controller}{est}")
+        src = f" ({sources[name].source})" if name in sources else ""
+        click.echo(f"{r.name}: {r.title}, default target {r.controller}{est}{src}")
         click.echo(f"  {'joint':6} {'range (deg)':>18} {'speed (deg/s)':>14} {'torque (N m)':>13} "
                    f"{'planning accel (deg/s^2)':>25}")
         for row in r.limits_table():
@@ -34,7 +39,8 @@ def robots(debug):
         click.echo(f"  the controller's PTP accelerations ({'ESTIMATED, ' if p.estimated else ''}{p.origin}): "
                    + ", ".join(f"{math.degrees(float(a)):.0f}" for a in p.accel) + " deg/s^2")
         click.echo("  " + command_limits_line(r))
-
+    for b in broken():
+        click.echo(f"broken: {b.line}")
 
 
 def command_limits_line(robot) -> str:
@@ -56,8 +62,12 @@ def command_limits_line(robot) -> str:
 
 @click.command()
 def targets():
-    """List the controller outputs (--target values)."""
-    from gen2pac.targets import TARGETS
+    """List the controller outputs (--target values), with the package that provides each; a
+    plug-in that could not be loaded is listed as broken, in one line."""
+    from gen2pac.targets.registry import broken, registry
 
-    for t in TARGETS.values():
-        click.echo(f"{t.name:12} {t.description}")
+    for fam in registry()[0]:
+        for t in fam.targets:
+            click.echo(f"{t.name:12} {t.description} [{fam.source}]")
+    for b in broken():
+        click.echo(f"broken: {b.line}")

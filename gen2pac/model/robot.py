@@ -35,7 +35,7 @@ import numpy as np
 
 from gen2pac.errors import RobotModelError, UserError
 from gen2pac.model.urdf import UrdfInfo, read_urdf, select_arm
-from gen2pac.resources import robots_dir
+from gen2pac.resources import robots_dir  # noqa: F401  (gen2pac's own robots; importable from here as before)
 from gen2pac.types import Payload
 
 # a range end is shown with this many decimals (degrees), and a typed value that rounds to the shown
@@ -282,9 +282,11 @@ class Robot:
 
 # ---------------------------------------------------------------------------- loading
 def known_robots() -> list[str]:
-    """Names of the robots shipped in ``robots/``."""
-    root = robots_dir()
-    return sorted(p.name for p in root.iterdir() if (p / "robot.toml").is_file())
+    """Names of the named robots: those shipped in ``robots/`` and those of robot plug-ins
+    (model/registry.py)."""
+    from gen2pac.model.registry import robot_sources
+
+    return sorted(robot_sources())
 
 
 def load_robot(name: str | None = None, urdf: str | Path | None = None, tip: str | None = None,
@@ -296,10 +298,14 @@ def load_robot(name: str | None = None, urdf: str | Path | None = None, tip: str
     if (name is None) == (urdf is None):
         raise UserError("give either a robot name (--robot) or a URDF file (--urdf), not both or neither")
     if name is not None:
+        from gen2pac.model.registry import broken, robot_sources
+
         known = known_robots()
         if name not in known:
-            raise UserError(f"unknown robot {name!r}; known robots: {', '.join(known)}")
-        folder = robots_dir() / name
+            bad = "".join(f"; not loaded: {b.line}" for b in broken())
+            raise UserError(f"unknown robot {name!r}; known robots: {', '.join(known)}{bad}")
+        source = robot_sources()[name]
+        folder = source.folder
         meta = read_robot_toml(folder / "robot.toml")
         urdf_path = folder / meta.get("robot", {}).get("urdf", f"{name}.urdf")
     else:
@@ -309,7 +315,8 @@ def load_robot(name: str | None = None, urdf: str | Path | None = None, tip: str
         folder = urdf_path.parent
         toml_path = folder / "robot.toml"
         meta = read_robot_toml(toml_path) if toml_path.is_file() else {}
-    return _assemble(folder, urdf_path, meta, validate=name is None, tip=tip, hold=hold)
+    # a user's or a plug-in's URDF is also checked by yourdfpy (the shipped ones by the test suite)
+    return _assemble(folder, urdf_path, meta, validate=name is None or not source.builtin, tip=tip, hold=hold)
 
 
 def read_robot_toml(path: Path) -> dict[str, Any]:

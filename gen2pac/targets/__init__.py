@@ -1,26 +1,48 @@
 """The controller outputs: one subpackage (or module) per controller family, each owning what
 knows its language (naming rules, context, templates under ``templates/<target>/``, reader).
 
-:data:`TARGETS` is the table of every target, in the order outputs are listed and written.
-Importing this package is cheap (no numpy), so ``gen2pac targets`` stays fast.
+:data:`TARGETS` is the table of every target, in the order outputs are listed and written: gen2pac's
+own families and the installed plug-ins, all loaded through :mod:`gen2pac.targets.registry`
+(entry points of the group ``gen2pac.targets``). It is built on first use; importing this package
+is cheap (no numpy), so ``gen2pac targets`` stays fast.
 """
 
 from __future__ import annotations
 
 from gen2pac.errors import UserError
-from gen2pac.targets import abb, csv, denso, kuka
 from gen2pac.targets.base import Target, check_name, check_signal, context, fmt, render, safe_text
 
 render_target = render  # the name the pipeline calls (its own render() renders a whole job)
-
-TARGETS: dict[str, Target] = {t.name: t for family in (denso, kuka, abb, csv) for t in family.TARGETS}
 
 __all__ = ["TARGETS", "Target", "check_name", "check_signal", "context", "fmt", "known_targets", "render", "render_target",
            "resolve_targets", "safe_text"]
 
 
+def _table() -> dict[str, Target]:
+    from gen2pac.targets.registry import targets_table
+
+    return targets_table()
+
+
+def __getattr__(name: str):
+    if name == "TARGETS":  # built on first use: the registry loads the families and plug-ins
+        return _table()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _unknown(n: str, table: dict) -> str:
+    """The error for an unknown target: the valid ones, and the plug-ins that failed to load."""
+    from gen2pac.targets.registry import broken
+
+    text = f"unknown target {n!r}; valid: {', '.join(table)}, all"
+    bad = broken()
+    if bad:
+        text += "; not loaded: " + "; ".join(b.line for b in bad)
+    return text
+
+
 def known_targets() -> list[str]:
-    return list(TARGETS)
+    return list(_table())
 
 
 def resolve_targets(names: tuple[str, ...] | list[str], default: str, robot=None,
@@ -30,6 +52,7 @@ def resolve_targets(names: tuple[str, ...] | list[str], default: str, robot=None
     With ``robot``, checked before any planning: a target named explicitly that cannot take the
     robot (too many axes) is an error; ``all`` leaves such targets out and appends the reason to
     ``skipped``."""
+    TARGETS = _table()
     wanted = list(names) or [default]
     if "all" in wanted:
         out = []
@@ -43,7 +66,7 @@ def resolve_targets(names: tuple[str, ...] | list[str], default: str, robot=None
     out = []
     for n in wanted:
         if n not in TARGETS:
-            raise UserError(f"unknown target {n!r}; valid: {', '.join(TARGETS)}, all")
+            raise UserError(_unknown(n, TARGETS))
         if TARGETS[n] not in out:
             out.append(TARGETS[n])
         why = None if robot is None else TARGETS[n].cannot_take(robot)

@@ -9,6 +9,7 @@ more than the generic context names a function in :attr:`Target.extra`, called a
 
 from __future__ import annotations
 
+import functools
 import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable
@@ -47,6 +48,9 @@ class Target:
         max_axes: the most robot axes a program of this language holds (None: any).
         io_signals: how the language names digital I/O: "numbers" (IO[n], $OUT[n]), "names" (ABB
             signal names), None (the target writes no actions).
+        templates: the folder holding this target's templates as ``<folder>/<template>`` (a
+            plug-in's own; None: gen2pac's ``templates/``). gen2pac's folder is searched after it,
+            so its templates may include ``_shared/...``.
     """
 
     name: str
@@ -67,6 +71,7 @@ class Target:
     choose: Callable | None = None
     max_axes: int | None = None
     io_signals: str | None = None
+    templates: str | None = None
 
     def cannot_take(self, robot) -> str | None:
         """Why this target cannot write programs for ``robot`` (None: it can)."""
@@ -155,11 +160,14 @@ def six_axes(target: Target, program: "Program", zero: str) -> list[list[str]]:
 
 
 # ---------------------------------------------------------------------------- rendering
-def _env():
+@functools.lru_cache(maxsize=None)
+def _env(templates: str | None = None):
+    """The Jinja environment: ``templates`` (a plug-in's folder) first, then gen2pac's own."""
     import jinja2
 
+    folders = ([str(templates)] if templates is not None else []) + [str(templates_dir())]
     return jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(templates_dir())),
+        loader=jinja2.FileSystemLoader(folders),
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
         lstrip_blocks=True,
@@ -170,7 +178,7 @@ def _env():
 
 def render(target: Target, ctx: dict) -> dict[str, bytes]:
     """Render every file of ``target``; returns {file name: encoded bytes}."""
-    env = _env()
+    env = _env(target.templates)
     out: dict[str, bytes] = {}
     for tmpl, pattern, *when in target.files:
         if when and not ctx.get(when[0]):

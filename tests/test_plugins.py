@@ -114,6 +114,71 @@ def test_without_plugins_the_table_is_gen2pacs_own(plugins):
     assert all(f.builtin and f.package == "gen2pac" for f in targets_registry.registry()[0])
 
 
+READER = GOOD_TARGET + '''
+SUFFIXES = (".toy",)
+LANGUAGE = "toy"
+
+
+class Prog:
+    def __init__(self, name, seconds):
+        self.name, self.seconds, self.skipped, self.notes = name, seconds, (), ("read by the toy reader",)
+
+
+def read_program(path):
+    text = Path(path).read_text()
+    return Prog(Path(path).stem, float(text.split()[1]))
+
+
+def predict_program(program, robot, params, ext_speed=100.0):
+    from gen2pac.execution.engine import Prediction
+    import numpy as np
+    return Prediction(cycle_s=program.seconds * 100.0 / ext_speed, motions=(), q0=np.zeros(robot.dof),
+                      model="toy: the seconds in the file")
+'''
+
+
+def _reader_plugins(site):
+    _target_plugins(site)
+    for folder in ("toy-read", "toy-clash"):
+        shutil.copytree(site / "toy_templates" / "toy-txt", site / "toy_templates" / folder)
+    (site / "toy_reader.py").write_text(READER.replace('"toy-txt"', '"toy-read"'))
+    (site / "toy_clash.py").write_text(READER.replace('"toy-txt"', '"toy-clash"').replace('(".toy",)', '(".PAC",)'))
+    _dist(site, "toy-reader", "2.0", """
+        [gen2pac.targets]
+        reader = toy_reader
+        suffix_clash = toy_clash
+        """)
+
+
+def test_simulate_reads_a_plugin_program_through_its_reader_and_controller(plugins, tmp_path):
+    """Issue 19 part 3: a plug-in's reader and virtual controller are what simulate uses for its
+    suffix, by the same table as gen2pac's own (a clashing suffix is a broken plug-in)."""
+    _reader_plugins(plugins)
+    prog = tmp_path / "CELL.toy"
+    prog.write_text("CELL 2.5\n")
+    r = CliRunner().invoke(main, ["simulate", str(prog), "--robot", "vs6556g", "--ext-speed", "50"])
+    assert r.exit_code == 0, r.output
+    assert "CELL.toy: predicted cycle 5.000 s" in r.output and "read by the toy reader" in r.output
+    r = CliRunner().invoke(main, ["simulate", str(prog), "--robot", "vs6556g", "--jtable", str(prog)])
+    assert r.exit_code == 2 and "--jtable" in r.stderr and "CELL.toy is a toy program" in r.stderr, r.output
+    r = CliRunner().invoke(main, ["targets"])
+    clash = [ln for ln in r.output.splitlines() if "'suffix_clash'" in ln]
+    assert len(clash) == 1 and "program suffix '.pac' is read by gen2pac 0.1.0" in clash[0], r.output
+    bad = tmp_path / "x.nope"
+    bad.write_text("")
+    r = CliRunner().invoke(main, ["simulate", str(bad), "--robot", "vs6556g"])
+    assert r.exit_code == 2 and ".toy" in r.stderr and ".pac" in r.stderr, r.output
+
+
+def test_the_builtin_families_read_through_the_same_interface(plugins):
+    fams = {f.name: f for f in targets_registry.registry()[0]}
+    assert {x for f in fams.values() for x in f.suffixes} == {".pac", ".pcs", ".src", ".mod"}
+    assert fams["denso"].read_options == ("jtable",) and fams["kuka"].read_options == ("config_dat",)
+    assert fams["abb"].read_options == () and fams["csv"].read is None
+    assert targets_registry.reader_folders() == {"denso-rc7": ".pac", "denso-rc8": ".pcs", "kuka-krc4": ".src",
+                                                 "abb-irc5": ".mod"}
+
+
 def test_robot_plugins_add_robots_and_broken_ones_are_one_line_each(plugins):
     from gen2pac.model.robot import known_robots, load_robot
 

@@ -9,10 +9,15 @@ An entry point names an object (a module, usually the family's package) with:
   format, ``extra`` (the template context the family adds), ``choose`` (its virtual controller's
   choice of program, optional), ``templates`` (the folder holding ``<folder>/<template>``; None:
   gen2pac's own ``templates/``, which a plug-in's templates may include from, e.g. ``_shared/``);
-- optionally ``SUFFIXES`` (program file suffixes, e.g. ``(".ls",)``), ``read_program(path)`` (its
-  program reader, returning the family's program) and ``predict_program(program, robot, params,
-  ext_speed=100.0)`` (its virtual controller on a program that was read: a Prediction). (Not
-  ``read``: a family's ``read.py`` submodule takes that name once it is imported.)
+- optionally the reader interface ``gen2pac simulate`` (and ``calibrate --fit`` of program files)
+  uses: ``SUFFIXES`` (program file suffixes, e.g. ``(".ls",)``, not taken by another family),
+  ``read_program(path, **options)`` (its program reader, returning the family's program; keyword
+  parameters it accepts beyond ``path`` are the reader options, e.g. DENSO's ``jtable``, KUKA's
+  ``config_dat``), ``predict_program(program, robot, params, ext_speed=100.0)`` (its virtual
+  controller on a program that was read: a Prediction), ``LANGUAGE`` (its name in messages) and
+  ``is_main_program(path)`` (whether a file found in a folder is a program to time; default: every
+  file with a suffix). (Not ``read``: a family's ``read.py`` submodule takes that name once it is
+  imported.)
 
 gen2pac's families are the entry points of :data:`BUILTIN`, loaded by the same function before the
 installed plug-ins (``importlib.metadata.entry_points(group="gen2pac.targets")``), so their table
@@ -53,6 +58,9 @@ class Family:
     suffixes: tuple[str, ...] = ()
     read: Callable | None = None
     predict: Callable | None = None
+    language: str = ""
+    read_options: tuple[str, ...] = ()
+    is_main: Callable | None = None
 
     @property
     def source(self) -> str:
@@ -89,10 +97,22 @@ def _check_target(t, taken: dict[str, str], folders: dict[str, str]) -> None:
             raise _Bad(f"target {t.name!r}: template {t.folder}/{entry[0]} not found in {root}")
 
 
+def _read_options(read: Callable) -> tuple[str, ...]:
+    """The keyword options a reader accepts beyond the file (``read_program(path, jtable=None)``)."""
+    import inspect
+
+    try:
+        params = list(inspect.signature(read).parameters.values())
+    except (TypeError, ValueError):
+        return ()
+    return tuple(p.name for p in params[1:] if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
+
+
 def load_family(ep: metadata.EntryPoint, package: str, version: str, builtin: bool,
-                taken: dict[str, str], folders: dict[str, str]) -> Family | Broken:
-    """Load and check one entry point (module docstring); on success its target names and folders
-    are added to ``taken`` / ``folders``."""
+                taken: dict[str, str], folders: dict[str, str], readers: dict[str, str] | None = None) -> Family | Broken:
+    """Load and check one entry point (module docstring); on success its target names, folders and
+    program suffixes are added to ``taken`` / ``folders`` / ``readers``."""
+    readers = {} if readers is None else readers
     try:
         obj = ep.load()
     except Exception as exc:  # a plug-in may fail in any way: report it, keep the rest
@@ -108,22 +128,32 @@ def load_family(ep: metadata.EntryPoint, package: str, version: str, builtin: bo
             _check_target(t, {**taken, **new_names}, {**folders, **new_folders})
             new_names[t.name] = owner
             new_folders[t.folder] = owner
-        suffixes = tuple(getattr(obj, "SUFFIXES", ()) or ())
+        suffixes = tuple(x.lower() for x in (getattr(obj, "SUFFIXES", ()) or ()) if isinstance(x, str))
         read, predict = getattr(obj, "read_program", None), getattr(obj, "predict_program", None)
-        for what, fn in (("read_program", read), ("predict_program", predict)):
+        is_main = getattr(obj, "is_main_program", None)
+        for what, fn in (("read_program", read), ("predict_program", predict), ("is_main_program", is_main)):
             if fn is not None and not callable(fn):
                 raise _Bad(f"{ep.value}.{what} is not callable")
-        if suffixes and read is None:
-            raise _Bad(f"{ep.value} names SUFFIXES {suffixes} but has no read_program(path)")
-        if not all(isinstance(s, str) and s.startswith(".") for s in suffixes):
-            raise _Bad(f"{ep.value}: SUFFIXES must be file suffixes such as '.ls', got {suffixes!r}")
+        if len(suffixes) != len(tuple(getattr(obj, "SUFFIXES", ()) or ())) or not all(
+                x.startswith(".") and len(x) > 1 for x in suffixes):
+            raise _Bad(f"{ep.value}: SUFFIXES must be file suffixes such as '.ls', got {getattr(obj, 'SUFFIXES')!r}")
+        if suffixes and (read is None or predict is None):
+            raise _Bad(f"{ep.value} names SUFFIXES {suffixes} but has no "
+                       f"{'read_program(path)' if read is None else 'predict_program(program, robot, params)'}")
+        for x in suffixes:
+            if x in readers:
+                raise _Bad(f"program suffix {x!r} is read by {readers[x]}")
+        options = _read_options(read) if read is not None else ()
     except _Bad as exc:
         return Broken(ep.name, package, version, GROUP, str(exc))
     except Exception as exc:
         return Broken(ep.name, package, version, GROUP, f"checking {ep.value}: {one_line(exc)}")
     taken.update(new_names)
     folders.update(new_folders)
-    return Family(ep.name, package, version, tuple(targets), builtin, suffixes, read, predict)
+    readers.update({x: owner for x in suffixes})
+    language = str(getattr(obj, "LANGUAGE", "") or ep.name)
+    return Family(ep.name, package, version, tuple(targets), builtin, suffixes, read, predict, language, options,
+                  is_main)
 
 
 @functools.cache
@@ -131,11 +161,12 @@ def registry() -> tuple[tuple[Family, ...], tuple[Broken, ...]]:
     """Every family, gen2pac's first, and every broken plug-in (loaded once per process)."""
     taken: dict[str, str] = {}
     folders: dict[str, str] = {}
+    readers: dict[str, str] = {}
     families, broken = [], []
     sources = [(metadata.EntryPoint(n, v, GROUP), "gen2pac", __version__, True) for n, v in BUILTIN]
     sources += [(ep, pkg, ver, False) for ep, pkg, ver in plugin_entry_points(GROUP)]
     for ep, package, version, builtin in sources:
-        got = load_family(ep, package, version, builtin, taken, folders)
+        got = load_family(ep, package, version, builtin, taken, folders, readers)
         (families if isinstance(got, Family) else broken).append(got)
     return tuple(families), tuple(broken)
 
@@ -151,3 +182,30 @@ def family_of(target: str) -> Family:
 
 def broken() -> tuple[Broken, ...]:
     return registry()[1]
+
+
+def readers() -> dict[str, Family]:
+    """The families that read programs back, by program file suffix (lower case), in table order."""
+    return {x: fam for fam in registry()[0] for x in fam.suffixes}
+
+
+def program_suffix(target: Target) -> str | None:
+    """The suffix of ``target``'s program files that its family reads (e.g. ``.pac`` for
+    denso-rc7), or None (a target without a reader, such as csv)."""
+    fam = family_of(target.name)
+    for entry in target.files:
+        suffix = "." + entry[1].rsplit(".", 1)[-1].lower() if "." in entry[1] else ""
+        if suffix in fam.suffixes:
+            return suffix
+    return None
+
+
+def reader_folders() -> dict[str, str]:
+    """The output folder of every target that has a reader, and the suffix of its programs."""
+    out = {}
+    for fam in registry()[0]:
+        for t in fam.targets:
+            suffix = program_suffix(t) if fam.suffixes else None
+            if suffix is not None:
+                out[t.folder] = suffix
+    return out

@@ -15,8 +15,7 @@ import numpy as np
 
 from gen2pac.errors import UserError
 from gen2pac.execution.params import ControllerParams
-from gen2pac.workflow.calibrate import (FAMILIES, TIMES_HEADER, calibration_set, predict, prediction, read_back,
-                                        render_program)
+from gen2pac.workflow.calibrate import TIMES_HEADER, calibration_set, predict, prediction, read_back, render_program
 
 
 @dataclass(frozen=True)
@@ -113,7 +112,8 @@ def _program_timer(robot, target: str, row: dict, progs: dict, where: str):
     from dataclasses import replace as with_statements
 
     from gen2pac.targets.choice import second_run_s
-    from gen2pac.workflow.simulate import SUFFIXES, read_program
+    from gen2pac.targets.registry import readers
+    from gen2pac.workflow.simulate import read_program
 
     path = Path(row["path"]) if row.get("path") else None
     if path is None or not path.is_file():
@@ -121,7 +121,8 @@ def _program_timer(robot, target: str, row: dict, progs: dict, where: str):
                         f"(made for another robot?) and its file {row['file']!r} is not there"
                         + (f" ({path})" if path is not None else "")
                         + "; give the program's path from the folder of this times.csv")
-    if SUFFIXES.get(path.suffix.lower()) != FAMILIES[target]:
+    fam = readers().get(path.suffix.lower())
+    if fam is None or target not in {t.name for t in fam.targets}:
         raise UserError(f"{where}:{row['line']}: {row['file']!r} is not a {target} program; a times.csv holds one "
                         "target's programs")
     _fam, prog = read_program(path)

@@ -354,14 +354,15 @@ def read_back(files: dict[str, bytes], target: str, program: str, robot, params,
     prediction and per-move times (None where it cannot be mapped onto the legs)."""
     import tempfile
 
-    from gen2pac.workflow.simulate import FOLDERS, predict, read_program
+    from gen2pac.targets.registry import reader_folders
+    from gen2pac.workflow.simulate import predict, read_program
 
     folder = TARGET_FOLDER[target]
     with tempfile.TemporaryDirectory(prefix="gen2pac-import-") as tmp:
         for rel, data in files.items():
             if rel.startswith(folder + "/"):
                 (Path(tmp) / Path(rel).name).write_bytes(data)
-        path = Path(tmp) / f"{program}{FOLDERS[folder]}"
+        path = Path(tmp) / f"{program}{reader_folders()[folder]}"
         family, prog = read_program(path)
         pred = predict(family, prog, robot, params, 100.0)
         steps = family_steps(family, prog, robot)

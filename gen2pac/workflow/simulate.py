@@ -25,8 +25,23 @@ from pathlib import Path
 
 from gen2pac.errors import UserError
 
-SUFFIXES = {".pac": "denso", ".pcs": "denso", ".src": "kuka", ".mod": "abb"}
-FOLDERS = {"denso-rc7": ".pac", "denso-rc8": ".pcs", "kuka-krc4": ".src", "abb-irc5": ".mod"}
+
+def _suffixes_text() -> str:
+    from gen2pac.targets.registry import readers
+
+    names = list(readers())
+    return ", ".join(names[:-1]) + " or " + names[-1] if len(names) > 1 else "".join(names)
+
+
+def _reader(path: Path):
+    """The family that reads ``path`` (by its suffix), or a UserError naming the suffixes read."""
+    from gen2pac.targets.registry import readers
+
+    fam = readers().get(path.suffix.lower())
+    if fam is None:
+        raise UserError(f"{str(path)!r}: not a program gen2pac reads; give a {_suffixes_text()} file, or an output "
+                        "folder")
+    return fam
 
 
 @dataclass(frozen=True)
@@ -43,78 +58,57 @@ class Simulated:
     program: object = None
 
 
-def _pac_main_programs(folder: Path, files: list[Path]) -> list[Path]:
-    """The .pac files that move (the others are J-table programs CALLed by them)."""
-    from gen2pac.targets.denso.read import read_pac_file
-
-    return [p for p in files if read_pac_file(p).statements or read_pac_file(p).call_sites]
-
-
 def find_programs(path: Path) -> tuple[list[tuple[Path, str]], Path | None]:
     """(program file, target folder name) pairs under ``path``, and the plan.json if there is one."""
+    from gen2pac.targets.registry import reader_folders, readers
+
+    folders = reader_folders()
     if path.is_file():
-        if path.suffix.lower() not in SUFFIXES:
-            raise UserError(f"{str(path)!r}: not a program gen2pac reads; give a .pac, .pcs, .src or .mod file, "
-                            "or an output folder")
+        _reader(path)
         plan = path.parent.parent / "plan.json" if (path.parent.parent / "plan.json").is_file() else None
-        return [(path, path.parent.name if path.parent.name in FOLDERS else "")], plan
+        return [(path, path.parent.name if path.parent.name in folders else "")], plan
     if not path.is_dir():
         raise UserError(f"{str(path)!r} does not exist; give an output folder or a program file")
     found = []
-    subs = [path / f for f in FOLDERS if (path / f).is_dir()]
+    by_suffix = readers()
+    subs = [path / f for f in folders if (path / f).is_dir()]
     for folder in subs or [path]:
-        files = sorted(p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in SUFFIXES)
-        pacs = [p for p in files if p.suffix.lower() == ".pac"]
-        mains = set(_pac_main_programs(folder, pacs)) if pacs else set()
-        for p in files:
-            if p.suffix.lower() == ".pac" and p not in mains:
-                continue
+        for p in sorted(p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in by_suffix):
+            fam = by_suffix[p.suffix.lower()]
+            if fam.is_main is not None and not fam.is_main(p):
+                continue  # e.g. a DENSO J-table program, timed as part of the program that CALLs it
             found.append((p, folder.name if folder != path else ""))
     if not found:
-        raise UserError(f"{str(path)!r} holds no program gen2pac reads (.pac, .pcs, .src, .mod)")
+        raise UserError(f"{str(path)!r} holds no program gen2pac reads ({_suffixes_text()})")
     plan = path / "plan.json" if (path / "plan.json").is_file() else None
     return found, plan
 
 
+OPTIONS = {"jtable": ("--jtable", "gives DENSO J / P variables"),
+           "config_dat": ("--config-dat", "gives KUKA $config.dat points")}
+
+
 def read_program(path: Path, jtable: str | Path | None = None, config_dat: str | Path | None = None):
-    """(family, program) of one program file (with what it calls; module docstring)."""
+    """(family name, program) of one program file (with what it calls; module docstring), read by
+    the family whose reader takes its suffix (targets/registry.py); ``jtable`` / ``config_dat``
+    go to the readers that accept them."""
     path = Path(path)
-    if path.suffix.lower() not in SUFFIXES:
-        raise UserError(f"{str(path)!r}: not a program gen2pac reads; give a .pac, .pcs, .src or .mod file")
-    fam = SUFFIXES[path.suffix.lower()]
-    if jtable is not None and fam != "denso":
-        raise UserError(f"--jtable {str(jtable)!r}: gives DENSO J / P variables; {path.name} is a "
-                        f"{'KRL' if fam == 'kuka' else 'RAPID'} program (its points are in "
-                        f"{'its .dat' if fam == 'kuka' else 'the module'})")
-    if config_dat is not None and fam != "kuka":
-        raise UserError(f"--config-dat {str(config_dat)!r}: gives KUKA $config.dat points; {path.name} is not a KRL "
-                        ".src")
-    if fam == "denso":
-        from gen2pac.targets.denso.jtable import read_jtable
-        from gen2pac.targets.denso.read import read_pac_main
-
-        return fam, read_pac_main(path, None if jtable is None else read_jtable(jtable))
-    if fam == "kuka":
-        from gen2pac.targets.kuka.read import read_krl_file
-
-        return fam, read_krl_file(path, config_dat)
-    from gen2pac.targets.abb.read import read_rapid_file
-
-    return fam, read_rapid_file(path)
+    fam = _reader(path)
+    given = {k: v for k, v in (("jtable", jtable), ("config_dat", config_dat)) if v is not None}
+    for key, value in given.items():
+        if key not in fam.read_options:
+            flag, what = OPTIONS[key]
+            raise UserError(f"{flag} {str(value)!r}: {what}; {path.name} is a {fam.language} program, whose reader "
+                            f"takes {', '.join(OPTIONS[k][0] for k in fam.read_options if k in OPTIONS) or 'no option'}")
+    return fam.name, fam.read(path, **given)
 
 
 def predict(family: str, prog, robot, params, ext_speed: float):
-    if family == "denso":
-        from gen2pac.targets.denso.controller import predict as run
+    """The family's virtual controller on a program it read."""
+    from gen2pac.targets.registry import registry
 
-        return run(prog, robot, params, ext_speed)
-    if family == "kuka":
-        from gen2pac.targets.kuka.controller import predict as run
-
-        return run(prog, robot, params, ext_speed)
-    from gen2pac.targets.abb.controller import predict as run
-
-    return run(prog, robot, params, ext_speed)
+    fam = next(f for f in registry()[0] if f.name == family)
+    return fam.predict(prog, robot, params, ext_speed)
 
 
 def plan_robot_and_params(plan_path: Path | None):

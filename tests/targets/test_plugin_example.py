@@ -99,6 +99,11 @@ def test_the_plugin_renders_its_golden_file_and_changes_nothing_else(env):
     suffixes, package, version, moves, cycle = r.stdout.rsplit(" ", 4)
     assert (suffixes, package, version) == ("('.ls',)", "gen2pac-fanuc", "0.1.0")
     assert int(moves) == 2 and abs(float(cycle) - ex["predicted_s"]) <= 1e-6
+    # gen2pac simulate on the folder: the plug-in's folder is read with gen2pac's own, by the same table
+    r = _run(py, "simulate", str(out), cwd=tmp)
+    assert r.returncode == 0, r.stderr
+    assert f"GAMOVE.ls: predicted cycle {ex['predicted_s']:.3f} s" in r.stdout, r.stdout
+    assert "GAMOVE.pac: predicted cycle" in r.stdout and "GAMOVE_PATH.pac: predicted cycle" in r.stdout
 
 
 def test_a_bad_name_for_the_plugin_target_is_one_line(env):

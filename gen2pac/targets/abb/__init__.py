@@ -52,3 +52,21 @@ IRC5 = Target(
 )
 
 TARGETS = (IRC5,)
+
+# the reader interface of the entry point (targets/registry.py): the same for plug-ins
+SUFFIXES = (".mod",)
+LANGUAGE = "RAPID"
+
+
+def read_program(path):
+    """A .mod module (read.py)."""
+    from gen2pac.targets.abb.read import read_rapid_file
+
+    return read_rapid_file(path)
+
+
+def predict_program(program, robot, params, ext_speed: float = 100.0):
+    """The virtual IRC5 on a program that was read (controller.py)."""
+    from gen2pac.targets.abb.controller import predict
+
+    return predict(program, robot, params, ext_speed)

@@ -113,3 +113,32 @@ RC8 = Target(
 )
 
 TARGETS = (RC7, RC8)
+
+# the reader interface of the entry point (targets/registry.py): the same for plug-ins
+SUFFIXES = (".pac", ".pcs")
+LANGUAGE = "DENSO PAC / PacScript"
+
+
+def read_program(path, jtable=None):
+    """A .pac / .pcs program with the programs it CALLs (read.py); ``jtable``: a jtable.csv or a
+    WINCAPS variable export giving J / P variables taught on the controller (``--jtable``)."""
+    from gen2pac.targets.denso.jtable import read_jtable
+    from gen2pac.targets.denso.read import read_pac_main
+
+    return read_pac_main(path, None if jtable is None else read_jtable(jtable))
+
+
+def predict_program(program, robot, params, ext_speed: float = 100.0):
+    """The virtual RC7 / RC8 on a program that was read (controller.py)."""
+    from gen2pac.targets.denso.controller import predict
+
+    return predict(program, robot, params, ext_speed)
+
+
+def is_main_program(path) -> bool:
+    """Whether a program file found in a folder moves the robot (a J-table program CALLed by
+    another does not, and is timed as part of its caller)."""
+    from gen2pac.targets.denso.read import read_pac_file
+
+    prog = read_pac_file(path)
+    return bool(prog.statements or prog.call_sites)

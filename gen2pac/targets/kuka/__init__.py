@@ -60,3 +60,22 @@ KRC4 = Target(
 )
 
 TARGETS = (KRC4,)
+
+# the reader interface of the entry point (targets/registry.py): the same for plug-ins
+SUFFIXES = (".src",)
+LANGUAGE = "KRL"
+
+
+def read_program(path, config_dat=None):
+    """A .src with its .dat and the programs it calls (read.py); ``config_dat``: $config.dat, for
+    points such as XHOME (``--config-dat``)."""
+    from gen2pac.targets.kuka.read import read_krl_file
+
+    return read_krl_file(path, config_dat)
+
+
+def predict_program(program, robot, params, ext_speed: float = 100.0):
+    """The virtual KR C4 on a program that was read (controller.py)."""
+    from gen2pac.targets.kuka.controller import predict
+
+    return predict(program, robot, params, ext_speed)

@@ -16,7 +16,18 @@ from gen2pac.targets.denso.stream import (
     DRY_CONTROLLER_HANDLE, DRY_ROBOT_HANDLE, MOVE_SPEED_PCT, SLAVE_AXES, START_TOLERANCE_DEG, DryRunController,
     PacketLog, SlaveSession, _fan_out, check_setpoints, load_job, resample,
 )
+from gen2pac.targets.denso.stream.ramps import check_stop_ramps, stream_range
 from gen2pac.targets.denso.stream.setpoints import check_command
+
+
+def ramp_text(ramps: dict, names) -> str:
+    """The stop ramps' check, in words."""
+    if not ramps["ramps"]:
+        return "no stop ramp needed (the setpoints never move)"
+    (tu, jt), (margin, jm) = ramps["torque"], ramps["margin_deg"]
+    return (f"a stop at any setpoint ramps to rest within the range and torque limits ({ramps['ramps']} stop ramps "
+            f"checked, at most {ramps['longest']} setpoints; peak torque {100 * tu:.1f} % ({names[jt]}), closest "
+            f"{margin:.1f} deg to a range end ({names[jm]}))")
 
 
 def controller_note(robot) -> str:
@@ -81,6 +92,7 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
     sp = resample(job, speed)
     cmd = check_command(job, sp)  # the controller's own check first: the message a user most needs
     peaks = check_setpoints(job, sp)
+    ramps = check_stop_ramps(job, sp)  # what a stop at any setpoint would send, checked like the trajectory
     names = job.robot.controller_names
     jt = max(range(len(names)), key=lambda j: peaks["torque"][j])
     jv = max(range(len(names)), key=lambda j: peaks["velocity"][j])
@@ -93,7 +105,7 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
         f"(planned {planned:.3f} s); peak torque {100 * peaks['torque'][jt]:.1f} % ({names[jt]}), "
         f"peak speed {100 * peaks['velocity'][jv]:.1f} % ({names[jv]}); peak command speed {100 * cv:.1f} % "
         f"({names[jcv]}), command acceleration {100 * ca:.1f} % ({names[jca]}) of the command limits "
-        f"({job.command.label})"
+        f"({job.command.label}); {ramp_text(ramps, names)}"
     )
     points = sp.deg.tolist()
     log = PacketLog(log_path) if log_path else None
@@ -104,7 +116,7 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
                 start = points[0] + [0.0] * max(SLAVE_AXES - len(points[0]), 0)
                 session = SlaveSession(lambda: DryRunController(start, udp), points, names,
                                        move_to_start=move_to_start, on_packet=_fan_out(dry, log),
-                                       limits=job.command)
+                                       limits=job.command, range_deg=tuple(map(list, stream_range(job))))
                 session.run()
             finally:
                 dry.close()
@@ -128,7 +140,7 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
                 sys.exit(1)
         session = SlaveSession(lambda: open_transport(host, port, udp), points, names,
                                move_to_start=move_to_start, slave_timeout=timeout_ms / 1000.0, on_packet=log,
-                               limits=job.command)
+                               limits=job.command, range_deg=tuple(map(list, stream_range(job))))
         res = session.run()
     finally:
         if log is not None:

@@ -30,6 +30,7 @@ from typing import Sequence
 START_COPIES = 4  # copies of the measured start position sent first (start-jsk/denso bCapFillBuffer: 4)
 END_REPEATS = 2  # the final point is sent 1 + END_REPEATS times (b-CAP guide 4.4: at least twice)
 RAMP_MARGIN = 0.95  # a stop ramp or an approach uses at most 95 % of each command acceleration limit
+RANGE_MARGIN = 0.995  # a stop ramp that would end outside the range at 95 % brakes at 99.5 % (plans keep 99 %)
 
 
 @dataclass(frozen=True)
@@ -89,23 +90,45 @@ def peak_use(points, limits: CommandLimits) -> dict:
     return out
 
 
-def stop_ramp(prev: Sequence[float], last: Sequence[float], limits: CommandLimits) -> list[list[float]]:
+def stop_ramp(prev: Sequence[float], last: Sequence[float], limits: CommandLimits,
+              range_deg: tuple | None = None) -> list[list[float]]:
     """Points after ``last`` that bring the motion (velocity ``(last - prev) / T``) to rest: every
     axis's speed falls linearly to 0 in the same number of periods, the fewest that keep each
     axis's deceleration within ``RAMP_MARGIN`` of its limit. Ends with the rest point (not
-    repeated); empty when already at rest."""
+    repeated); empty when already at rest. With ``range_deg`` (lo, hi per axis): where that ramp
+    would end outside the range, the ramp at ``RANGE_MARGIN`` of the limit (plans brake at up to
+    99 %, so from a point of the plan this stops before the plan would); whether that is inside is for the caller to check
+    (``ramps.check_stop_ramps`` does, before anything is streamed)."""
+    ramp = _ramp(prev, last, limits, RAMP_MARGIN)
+    if range_deg is not None and ramp and not _inside(ramp[-1], range_deg):
+        return _ramp(prev, last, limits, RANGE_MARGIN)
+    return ramp
+
+
+def _inside(point: Sequence[float], range_deg: tuple) -> bool:
+    lo, hi = range_deg
+    return all(lo[j] - 1e-6 <= point[j] <= hi[j] + 1e-6 for j in range(len(point)))
+
+
+def _ramp(prev: Sequence[float], last: Sequence[float], limits: CommandLimits, margin: float) -> list[list[float]]:
+    """Every axis's speed falls by the same fraction ``1 / r`` of the last velocity each period, ``r``
+    the most periods any axis needs at ``margin`` of its limit (the binding axis brakes at exactly
+    that deceleration), to 0 at the first step where it would cross 0: the shortest synchronised
+    ramp within the margin. The last step is the rest point."""
     T = limits.period
     dof = len(last)
     v = [(last[j] - prev[j]) / T for j in range(dof)]
-    n = 0
+    r = 0.0
     for j in range(dof):
         if abs(v[j]) < 1e-12:
             continue
-        a = limits.accel[j] * RAMP_MARGIN if limits.accel is not None and j < len(limits.accel) else math.inf
-        n = max(n, math.ceil(abs(v[j]) / (a * T) - 1e-9) if math.isfinite(a) else 1)
+        a = limits.accel[j] * margin if limits.accel is not None and j < len(limits.accel) else math.inf
+        r = max(r, abs(v[j]) / (a * T) if math.isfinite(a) else 1.0)
+    n = math.ceil(r - 1e-9) if r > 0 else 0
     out, q = [], list(map(float, last))
     for i in range(1, n + 1):
-        q = [q[j] + v[j] * (1 - i / n) * T for j in range(dof)]
+        f = max(1.0 - i / r, 0.0)
+        q = [q[j] + v[j] * f * T for j in range(dof)]
         out.append(list(q))  # the n-th step has speed 0: the rest point
     return out
 

@@ -166,8 +166,10 @@ class SlaveSession:
         move_timeout: float = 30.0,
         sleep: Callable[[float], None] = time.sleep,
         limits=None,
+        range_deg: tuple | None = None,
     ):
         self.connect = connect
+        self.range_deg = range_deg  # (lo, hi) controller degrees per axis: a stop ramp keeps inside if it can
         self.traj = [list(map(float, p)) for p in points_deg]
         self.limits = limits  # command.CommandLimits or None
         self.points = framed(self.traj)  # re-framed on the measured start once it is known
@@ -435,7 +437,7 @@ class SlaveSession:
         rest point ``END_REPEATS`` times; the first failure ends it (slave mode is left next)."""
         prev = self.sent[-2] if len(self.sent) > 1 else self.sent[-1]
         last = self.sent[-1]
-        ramp = stop_ramp(prev, last, self.limits) if self.limits is not None else []
+        ramp = stop_ramp(prev, last, self.limits, self.range_deg) if self.limits is not None else []
         rest = ramp[-1] if ramp else last
         ramp = ramp + [list(rest) for _ in range(END_REPEATS)]
         for i, point in enumerate(ramp, start=1):

@@ -164,6 +164,9 @@ def test_simulate_reads_a_plugin_program_through_its_reader_and_controller(plugi
     r = CliRunner().invoke(main, ["targets"])
     clash = [ln for ln in r.output.splitlines() if "'suffix_clash'" in ln]
     assert len(clash) == 1 and "program suffix '.pac' is read by gen2pac 0.1.0" in clash[0], r.output
+    r = CliRunner().invoke(main, ["import", str(prog), "--robot", "vs6556g", "--out", str(tmp_path / "imp")])
+    assert r.exit_code == 2 and "gen2pac import cannot re-plan toy programs" in r.stderr, r.output
+    assert not (tmp_path / "imp").exists()
     bad = tmp_path / "x.nope"
     bad.write_text("")
     r = CliRunner().invoke(main, ["simulate", str(bad), "--robot", "vs6556g"])
@@ -175,6 +178,9 @@ def test_the_builtin_families_read_through_the_same_interface(plugins):
     assert {x for f in fams.values() for x in f.suffixes} == {".pac", ".pcs", ".src", ".mod"}
     assert fams["denso"].read_options == ("jtable",) and fams["kuka"].read_options == ("config_dat",)
     assert fams["abb"].read_options == () and fams["csv"].read is None
+    for name in ("denso", "kuka", "abb"):  # what gen2pac import uses, through the same table
+        assert fams[name].import_steps is not None and fams[name].carry is not None, name
+    assert fams["denso"].source_target is not None and fams["csv"].import_steps is None
     assert targets_registry.reader_folders() == {"denso-rc7": ".pac", "denso-rc8": ".pcs", "kuka-krc4": ".src",
                                                  "abb-irc5": ".mod"}
 

@@ -29,8 +29,9 @@ from gen2pac.cli.common import handle_errors
 @handle_errors
 def simulate(path, robot_name, urdf, ext_speed, controller_params, jtable, config_dat, out, force, debug):
     """Predict what a controller does with programs: PATH is an output folder of `gen2pac plan` or a
-    program file (RC7 .pac with its J-table program, RC8 .pcs, KRL .src with its .dat, RAPID .mod),
-    including programs gen2pac did not write.
+    program file (RC7 .pac with its J-table program, RC8 .pcs, KRL .src with its .dat, RAPID .mod,
+    and the languages of installed target plug-ins: `gen2pac targets`), including programs gen2pac
+    did not write.
 
     \b
     Example:

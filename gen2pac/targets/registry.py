@@ -18,6 +18,11 @@ An entry point names an object (a module, usually the family's package) with:
   ``is_main_program(path)`` (whether a file found in a folder is a program to time; default: every
   file with a suffix). (Not ``read``: a family's ``read.py`` submodule takes that name once it is
   imported.)
+- optionally what ``gen2pac import`` needs besides the reader: ``import_steps(program, robot)``
+  (the program read as ``targets.source`` motions, actions and settings), ``carry_lines(files,
+  folder, name, placed, legs)`` (where lines kept verbatim go in the new program; without it they
+  are listed as not carried over) and ``source_target(program, path)`` (the target a program read
+  is re-emitted for; default: the family's target whose program files have the file's suffix).
 
 gen2pac's families are the entry points of :data:`BUILTIN`, loaded by the same function before the
 installed plug-ins (``importlib.metadata.entry_points(group="gen2pac.targets")``), so their table
@@ -61,6 +66,9 @@ class Family:
     language: str = ""
     read_options: tuple[str, ...] = ()
     is_main: Callable | None = None
+    import_steps: Callable | None = None
+    carry: Callable | None = None
+    source_target: Callable | None = None
 
     @property
     def source(self) -> str:
@@ -131,7 +139,9 @@ def load_family(ep: metadata.EntryPoint, package: str, version: str, builtin: bo
         suffixes = tuple(x.lower() for x in (getattr(obj, "SUFFIXES", ()) or ()) if isinstance(x, str))
         read, predict = getattr(obj, "read_program", None), getattr(obj, "predict_program", None)
         is_main = getattr(obj, "is_main_program", None)
-        for what, fn in (("read_program", read), ("predict_program", predict), ("is_main_program", is_main)):
+        hooks = {k: getattr(obj, k, None) for k in ("import_steps", "carry_lines", "source_target")}
+        for what, fn in (("read_program", read), ("predict_program", predict), ("is_main_program", is_main),
+                         *hooks.items()):
             if fn is not None and not callable(fn):
                 raise _Bad(f"{ep.value}.{what} is not callable")
         if len(suffixes) != len(tuple(getattr(obj, "SUFFIXES", ()) or ())) or not all(
@@ -144,6 +154,8 @@ def load_family(ep: metadata.EntryPoint, package: str, version: str, builtin: bo
             if x in readers:
                 raise _Bad(f"program suffix {x!r} is read by {readers[x]}")
         options = _read_options(read) if read is not None else ()
+        if hooks["import_steps"] is not None and read is None:
+            raise _Bad(f"{ep.value} has import_steps but no read_program(path)")
     except _Bad as exc:
         return Broken(ep.name, package, version, GROUP, str(exc))
     except Exception as exc:
@@ -153,7 +165,7 @@ def load_family(ep: metadata.EntryPoint, package: str, version: str, builtin: bo
     readers.update({x: owner for x in suffixes})
     language = str(getattr(obj, "LANGUAGE", "") or ep.name)
     return Family(ep.name, package, version, tuple(targets), builtin, suffixes, read, predict, language, options,
-                  is_main)
+                  is_main, hooks["import_steps"], hooks["carry_lines"], hooks["source_target"])
 
 
 @functools.cache
@@ -180,6 +192,10 @@ def family_of(target: str) -> Family:
     return next(f for f in registry()[0] if any(t.name == target for t in f.targets))
 
 
+def family_named(name: str) -> Family:
+    return next(f for f in registry()[0] if f.name == name)
+
+
 def broken() -> tuple[Broken, ...]:
     return registry()[1]
 
@@ -198,6 +214,14 @@ def program_suffix(target: Target) -> str | None:
         if suffix in fam.suffixes:
             return suffix
     return None
+
+
+def source_target(fam: Family, program, path) -> str:
+    """The target a program ``fam`` read from ``path`` is re-emitted for (module docstring)."""
+    if fam.source_target is not None:
+        return fam.source_target(program, path)
+    suffix = Path(path).suffix.lower()
+    return next((t.name for t in fam.targets if program_suffix(t) == suffix), fam.targets[0].name)
 
 
 def reader_folders() -> dict[str, str]:

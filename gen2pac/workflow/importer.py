@@ -23,8 +23,6 @@ from gen2pac.errors import UserError
 from gen2pac.targets.source import KEEP_DECLARATION, ReadAction, ReadMotion, ReadSetting, Skipped
 from gen2pac.types import Job, Leg, default_settings
 
-# the target a program of each family / dialect is re-emitted for unless --target says otherwise
-SOURCE_TARGET = {"rc7": "denso-rc7", "rc8": "denso-rc8", "kuka": "kuka-krc4", "abb": "abb-irc5"}
 _NAME_OK = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 SAME_DEG = 1e-6  # two targets closer than this on every joint are the same point
 
@@ -44,13 +42,13 @@ class ImportedLeg:
 
 @dataclass
 class Imported:
-    """What :func:`read_import` read: the Job, the family and dialect, the program, its
+    """What :func:`read_import` read: the Job, the family and the target it is re-emitted for, the program, its
     prediction, the legs with their origins, what was skipped / replaced, and notes (each a line of
     the report)."""
 
     job: Job
     family: str
-    dialect: str
+    source_target: str  # the target the program is re-emitted for unless --target says otherwise
     program: object
     prediction: object
     legs: list[ImportedLeg]
@@ -77,13 +75,10 @@ def _line_text(file: str | None, line: int | None, cache: dict) -> str:
 
 
 def family_steps(family: str, prog, robot) -> list:
-    if family == "denso":
-        from gen2pac.targets.denso.controller import import_steps
-    elif family == "kuka":
-        from gen2pac.targets.kuka.controller import import_steps
-    else:
-        from gen2pac.targets.abb.controller import import_steps
-    return import_steps(prog, robot)
+    """The program as motions, actions and settings: the family's ``import_steps`` (targets/registry.py)."""
+    from gen2pac.targets.registry import family_named
+
+    return family_named(family).import_steps(prog, robot)
 
 
 class _Names:
@@ -224,15 +219,19 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
     from gen2pac.execution.params import load_params
     from gen2pac.job.checks import check_leg
     from gen2pac.targets import resolve_targets
+    from gen2pac.targets.registry import family_named, source_target
     from gen2pac.workflow.simulate import predict, read_program
 
     path = Path(path)
     if not path.is_file():
         raise UserError(f"{str(path)!r} is not a program file; give a .pac, .pcs, .src or .mod file")
     family, prog = read_program(path, jtable, config_dat)
-    dialect = getattr(prog, "dialect", None) or family
-    if family == "denso" and dialect not in ("rc7", "rc8"):
-        dialect = "rc8" if path.suffix.lower() == ".pcs" else "rc7"
+    fam = family_named(family)
+    if fam.import_steps is None:
+        raise UserError(f"{str(path)!r}: gen2pac import cannot re-plan {fam.language} programs ({fam.source} reads and "
+                        "times them, `gen2pac simulate`, but gives no import_steps); write the job file by hand "
+                        "(docs/job-files.md)")
+    src_target = source_target(fam, prog, path)
     params = load_params(robot)
     prediction = predict(family, prog, robot, params, 100.0)
     steps = family_steps(family, prog, robot)
@@ -244,7 +243,7 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
             check_leg(il.leg, robot)
         except UserError as exc:
             raise UserError(f"{il.files[-1]}:{il.lines[-1]}: {exc}") from None
-    tgts = resolve_targets(tuple(targets), SOURCE_TARGET[dialect], robot, skipped_targets)
+    tgts = resolve_targets(tuple(targets), src_target, robot, skipped_targets)
     job_name = name or getattr(prog, "name", None) or path.stem
     n = intervals_for(method, legs, intervals)
     if n != default_settings(method).intervals and intervals is None:
@@ -266,7 +265,7 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
     if jtable is not None and hasattr(prog, "files"):
         prog.files.append(str(jtable))
     skipped = list(getattr(prog, "skipped", []))
-    return Imported(job, family, dialect, prog, prediction, legs, skipped, replaced, notes, before_first)
+    return Imported(job, family, src_target, prog, prediction, legs, skipped, replaced, notes, before_first)
 
 
 # ------------------------------------------------------------------------------ before / after
@@ -303,9 +302,6 @@ def goal_spans(prediction, steps: list, legs) -> list[tuple[int, int]] | None:
 
 
 # ------------------------------------------------------------------------------ carrying lines over
-TARGET_FOLDER = {"denso-rc7": "denso-rc7", "denso-rc8": "denso-rc8", "kuka-krc4": "kuka-krc4", "abb-irc5": "abb-irc5"}
-
-
 def placements(imp: Imported, steps: list) -> tuple[dict, list[tuple[Skipped, object, str]], list[tuple[Skipped, str]]]:
     """Where each skipped line goes in a new program of the same language ({position: [text]},
     see targets/<family>/keep.py), the kept lines with their position and a note, and the lines
@@ -339,14 +335,16 @@ def placements(imp: Imported, steps: list) -> tuple[dict, list[tuple[Skipped, ob
     return placed, kept, not_kept
 
 
-def _carry(dialect: str, files: dict, target: str, name: str, placed: dict, legs: int):
-    if dialect in ("rc7", "rc8"):
-        from gen2pac.targets.denso.keep import carry
-    elif dialect == "kuka":
-        from gen2pac.targets.kuka.keep import carry
-    else:
-        from gen2pac.targets.abb.keep import carry
-    return carry(files, TARGET_FOLDER[target], name, placed, legs)
+def _carry(files: dict, target: str, name: str, placed: dict, legs: int):
+    """The verbatim lines put into ``target``'s new program by its family's ``carry_lines`` (without
+    one: none placed, all listed as not carried over)."""
+    from gen2pac.targets import TARGETS
+    from gen2pac.targets.registry import family_of
+
+    fam = family_of(target)
+    if fam.carry is None:
+        return files, [text for texts in placed.values() for text in texts]
+    return fam.carry(files, TARGETS[target].folder, name, placed, legs)
 
 
 def read_back(files: dict[str, bytes], target: str, program: str, robot, params, job_legs):
@@ -354,10 +352,12 @@ def read_back(files: dict[str, bytes], target: str, program: str, robot, params,
     prediction and per-move times (None where it cannot be mapped onto the legs)."""
     import tempfile
 
+    from gen2pac.targets import TARGETS
+    from gen2pac.targets.registry import family_named
     from gen2pac.targets.registry import reader_folders
     from gen2pac.workflow.simulate import predict, read_program
 
-    folder = TARGET_FOLDER[target]
+    folder = TARGETS[target].folder
     with tempfile.TemporaryDirectory(prefix="gen2pac-import-") as tmp:
         for rel, data in files.items():
             if rel.startswith(folder + "/"):
@@ -365,8 +365,9 @@ def read_back(files: dict[str, bytes], target: str, program: str, robot, params,
         path = Path(tmp) / f"{program}{reader_folders()[folder]}"
         family, prog = read_program(path)
         pred = predict(family, prog, robot, params, 100.0)
-        steps = family_steps(family, prog, robot)
-    spans = goal_spans(pred, steps, job_legs)
+        can_map = family_named(family).import_steps is not None
+        steps = family_steps(family, prog, robot) if can_map else None
+    spans = goal_spans(pred, steps, job_legs) if can_map else None
     return pred, (None if spans is None else leg_times(pred, spans))
 
 
@@ -377,17 +378,22 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
     from gen2pac.output.folder import plan_json
     from gen2pac.workflow.plan import job_params, plan_job, render
 
+    from gen2pac.targets import TARGETS
+    from gen2pac.targets.registry import reader_folders
+
     job = imp.job
     plans = plan_job(job, progress=progress, jobs=jobs)
     files, plan = render(job, plans)
     steps = family_steps(imp.family, imp.program, job.robot.physics_only())
     placed, kept, not_kept = placements(imp, steps)
-    src_target = SOURCE_TARGET[imp.dialect]
+    src_target = imp.source_target
     left: list[str] = []
     if src_target in job.targets and placed:
-        files, left = _carry(imp.dialect, files, src_target, job.name, placed, len(imp.legs))
+        files, left = _carry(files, src_target, job.name, placed, len(imp.legs))
+    readable = reader_folders()  # a new program is read back and timed if its family has a reader
     main = src_target if src_target in job.targets else next(
-        (t for t in job.targets if plan["execution"][t].get("naive_predicted_s") is not None), None)
+        (t for t in job.targets if plan["execution"][t].get("naive_predicted_s") is not None
+         and TARGETS[t].folder in readable), None)
     old_legs = leg_times(imp.prediction, [(il.first, il.goal) for il in imp.legs])
     new_total, new_legs, program = None, None, None
     if main is not None:

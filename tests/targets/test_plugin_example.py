@@ -104,6 +104,18 @@ def test_the_plugin_renders_its_golden_file_and_changes_nothing_else(env):
     assert r.returncode == 0, r.stderr
     assert f"GAMOVE.ls: predicted cycle {ex['predicted_s']:.3f} s" in r.stdout, r.stdout
     assert "GAMOVE.pac: predicted cycle" in r.stdout and "GAMOVE_PATH.pac: predicted cycle" in r.stdout
+    # gen2pac import: a plug-in without import_steps is refused in one line; a program of gen2pac's
+    # own language re-planned for the plug-in's target is read back by the plug-in's reader
+    r = _run(py, "import", str(out / "fanuc-tp" / "GAMOVE.ls"), "--robot", "vs6556g", "--out", str(tmp / "imp1"),
+             cwd=tmp)
+    assert r.returncode == 2 and r.stderr.strip().count("\n") == 0, r.stderr
+    assert "cannot re-plan FANUC TP programs (gen2pac-fanuc 0.1.0 (plug-in) reads and times them" in r.stderr
+    assert not (tmp / "imp1").exists()
+    r = _run(py, "import", str(out / "denso-rc7" / "GAMOVE.pac"), "--robot", "vs6556g", "--target", "fanuc-tp",
+             "--out", str(tmp / "imp2"), "-q", cwd=tmp)
+    assert r.returncode == 0, r.stderr
+    cmp = json.loads((tmp / "imp2" / "plan.json").read_text())["import"]
+    assert cmp["target"] == "fanuc-tp" and cmp["total"]["new_predicted_s"] == pytest.approx(ex["predicted_s"], abs=1e-6)
 
 
 def test_a_bad_name_for_the_plugin_target_is_one_line(env):

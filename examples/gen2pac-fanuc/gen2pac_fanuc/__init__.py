@@ -60,6 +60,7 @@ TP = Target(
 
 TARGETS = (TP,)
 SUFFIXES = (".ls",)
+LANGUAGE = "FANUC TP"
 
 
 def read_program(path):

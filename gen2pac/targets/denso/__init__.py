@@ -135,6 +135,29 @@ def predict_program(program, robot, params, ext_speed: float = 100.0):
     return predict(program, robot, params, ext_speed)
 
 
+def import_steps(program, robot) -> list:
+    """The program as motions, actions and settings, for ``gen2pac import`` (controller.py)."""
+    from gen2pac.targets.denso.controller import import_steps as steps
+
+    return steps(program, robot)
+
+
+def carry_lines(files, folder, name, placed, legs):
+    """Lines ``gen2pac import`` carries over verbatim, put into the new program (keep.py)."""
+    from gen2pac.targets.denso.keep import carry
+
+    return carry(files, folder, name, placed, legs)
+
+
+def source_target(program, path) -> str:
+    """The target a program read back is re-emitted for: RC7 PAC (PROGRAM ... END) or RC8
+    PacScript (Sub ... End Sub), by its text, else by its suffix."""
+    dialect = getattr(program, "dialect", None)
+    if dialect not in ("rc7", "rc8"):
+        dialect = "rc8" if str(path).lower().endswith(".pcs") else "rc7"
+    return f"denso-{dialect}"
+
+
 def is_main_program(path) -> bool:
     """Whether a program file found in a folder moves the robot (a J-table program CALLed by
     another does not, and is timed as part of its caller)."""

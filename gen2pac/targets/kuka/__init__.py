@@ -79,3 +79,17 @@ def predict_program(program, robot, params, ext_speed: float = 100.0):
     from gen2pac.targets.kuka.controller import predict
 
     return predict(program, robot, params, ext_speed)
+
+
+def import_steps(program, robot) -> list:
+    """The program as motions, actions and settings, for ``gen2pac import`` (controller.py)."""
+    from gen2pac.targets.kuka.controller import import_steps as steps
+
+    return steps(program, robot)
+
+
+def carry_lines(files, folder, name, placed, legs):
+    """Lines ``gen2pac import`` carries over verbatim, put into the new program (keep.py)."""
+    from gen2pac.targets.kuka.keep import carry
+
+    return carry(files, folder, name, placed, legs)

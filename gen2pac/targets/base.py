@@ -159,6 +159,19 @@ def six_axes(target: Target, program: "Program", zero: str) -> list[list[str]]:
     return [[fmt(x, target.decimals) for x in p.deg] + [zero] * (6 - n) for p in program.points]
 
 
+def lazy(module: str, name: str, doc: str) -> Callable:
+    """``module.name``, imported on the first call: how a family's ``__init__`` offers its reader
+    interface (targets/registry.py) without importing numpy and its controller at import time."""
+
+    def call(*args, **kwargs):
+        import importlib
+
+        return getattr(importlib.import_module(module), name)(*args, **kwargs)
+
+    call.__name__, call.__qualname__, call.__doc__ = name, name, doc
+    return call
+
+
 # ---------------------------------------------------------------------------- rendering
 @functools.lru_cache(maxsize=None)
 def _env(templates: str | None = None):

@@ -5,7 +5,7 @@ read.py reads it back.
 
 from __future__ import annotations
 
-from gen2pac.targets.base import Target
+from gen2pac.targets.base import Target, lazy
 
 # RAPID reserved words, and the predefined names gen2pac's ABB module uses.
 _RAPID_RESERVED = frozenset(
@@ -65,22 +65,9 @@ def read_program(path):
     return read_rapid_file(path)
 
 
-def predict_program(program, robot, params, ext_speed: float = 100.0):
-    """The virtual IRC5 on a program that was read (controller.py)."""
-    from gen2pac.targets.abb.controller import predict
-
-    return predict(program, robot, params, ext_speed)
-
-
-def import_steps(program, robot) -> list:
-    """The program as motions, actions and settings, for ``gen2pac import`` (controller.py)."""
-    from gen2pac.targets.abb.controller import import_steps as steps
-
-    return steps(program, robot)
-
-
-def carry_lines(files, folder, name, placed, legs):
-    """Lines ``gen2pac import`` carries over verbatim, put into the new program (keep.py)."""
-    from gen2pac.targets.abb.keep import carry
-
-    return carry(files, folder, name, placed, legs)
+predict_program = lazy(f"{__name__}.controller", "predict", "The virtual IRC5 on a program that was read: "
+                       "predict(program, robot, params, ext_speed=100.0) (controller.py).")
+import_steps = lazy(f"{__name__}.controller", "import_steps",
+                    "The program as motions, actions and settings, for gen2pac import (controller.py).")
+carry_lines = lazy(f"{__name__}.keep", "carry",
+                   "Lines gen2pac import carries over verbatim, put into the new program (keep.py).")

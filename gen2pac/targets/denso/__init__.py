@@ -16,7 +16,7 @@ both languages is :mod:`gen2pac.targets.denso.read`. Syntax sources: docs/syntax
 
 from __future__ import annotations
 
-from gen2pac.targets.base import Target
+from gen2pac.targets.base import Target, lazy
 
 PATH_SUFFIX = "_PATH"
 
@@ -128,25 +128,12 @@ def read_program(path, jtable=None):
     return read_pac_main(path, None if jtable is None else read_jtable(jtable))
 
 
-def predict_program(program, robot, params, ext_speed: float = 100.0):
-    """The virtual RC7 / RC8 on a program that was read (controller.py)."""
-    from gen2pac.targets.denso.controller import predict
-
-    return predict(program, robot, params, ext_speed)
-
-
-def import_steps(program, robot) -> list:
-    """The program as motions, actions and settings, for ``gen2pac import`` (controller.py)."""
-    from gen2pac.targets.denso.controller import import_steps as steps
-
-    return steps(program, robot)
-
-
-def carry_lines(files, folder, name, placed, legs):
-    """Lines ``gen2pac import`` carries over verbatim, put into the new program (keep.py)."""
-    from gen2pac.targets.denso.keep import carry
-
-    return carry(files, folder, name, placed, legs)
+predict_program = lazy(f"{__name__}.controller", "predict", "The virtual RC7 / RC8 on a program that was read: "
+                       "predict(program, robot, params, ext_speed=100.0) (controller.py).")
+import_steps = lazy(f"{__name__}.controller", "import_steps",
+                    "The program as motions, actions and settings, for gen2pac import (controller.py).")
+carry_lines = lazy(f"{__name__}.keep", "carry",
+                   "Lines gen2pac import carries over verbatim, put into the new program (keep.py).")
 
 
 def source_target(program, path) -> str:

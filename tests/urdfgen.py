@@ -492,6 +492,24 @@ def read_csv(path: Path):
     return head, data
 
 
+def friction_direction(q, qd):
+    """(the direction Coulomb friction acts in per row and joint, whether it is known): sign(qd)
+    where a joint moves (|qd| above the 8th decimal); at the first and last row, at rest, the
+    direction of the motion that follows / precedes when the next / previous row shows it
+    (breakaway, stopping); elsewhere at rest unknown (0, not strict: friction anywhere in
+    [-f_c, f_c])."""
+    moving = np.abs(qd) > 1.5e-8
+    direction = np.where(moving, np.sign(qd), 0.0)
+    strict = moving.copy()
+    if len(q) > 1:
+        for row, other in ((0, 1), (-1, -2)):
+            step = (q[other] - q[row]) * (1 if row == 0 else -1)
+            shows = ~moving[row] & (np.abs(step) > 1e-7)
+            direction[row] = np.where(shows, np.sign(step), direction[row])
+            strict[row] |= shows
+    return direction, strict
+
+
 def check_rows(spec: Spec, csv_path: Path) -> dict:
     """Re-check every row of a trajectory.csv against the spec's limits.
 
@@ -521,15 +539,7 @@ def check_rows(spec: Spec, csv_path: Path) -> dict:
         v[iv] = qd[k]
         a[iv] = qdd[k]
         rnea[k] = pin.rnea(model, data, qq, v, a)[iv]
-    moving = np.abs(qd) > 1.5e-8
-    direction = np.where(moving, np.sign(qd), 0.0)
-    strict = moving.copy()
-    if len(t) > 1:
-        for row, other in ((0, 1), (-1, -2)):
-            step = (q[other] - q[row]) * (1 if row == 0 else -1)
-            shows = ~moving[row] & (np.abs(step) > 1e-7)
-            direction[row] = np.where(shows, np.sign(step), direction[row])
-            strict[row] |= shows
+    direction, strict = friction_direction(q, qd)
     tau = rnea + fc * direction
     # at rest without a shown direction: the written torque is rnea plus some friction in [-f_c, f_c]
     free = ~strict

@@ -9,7 +9,7 @@ motion and cannot be timed is an error naming the file, line and statement.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from gen2pac.errors import UserError
@@ -38,6 +38,12 @@ class Skipped:
     why: str = ""
     after: int = -1
     part: str = ""  # the file part it belongs to, when a program has two (KRL: "src" or "dat")
+
+    def after_inlining(self, added) -> "Skipped":
+        """This line with ``after`` also counting the statements of the programs read in place of
+        calls before it (``added``: (statement index, source line, statements added) per call)."""
+        return replace(self, after=self.after + sum(n for i, ln, n in added
+                                                    if i < self.after or (i == self.after and ln < self.line)))
 
 
 def skipped_summary(skipped) -> str:

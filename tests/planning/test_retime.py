@@ -185,14 +185,7 @@ def rows_use(robot, t, q, qd, qdd, tau_written):
     fc = np.array([j.get("coulomb_Nm", 0.0) for j in meta["joint"]])
     data = model.createData()
     rnea = np.array([pin.rnea(model, data, a, b, c) for a, b, c in zip(q, qd, qdd)])
-    moving = np.abs(qd) > 1.5e-8
-    direction = np.where(moving, np.sign(qd), 0.0)
-    strict = moving.copy()
-    for row, other in ((0, 1), (-1, -2)):
-        step = (q[other] - q[row]) * (1 if row == 0 else -1)
-        shows = ~moving[row] & (np.abs(step) > 1e-7)
-        direction[row] = np.where(shows, np.sign(step), direction[row])
-        strict[row] |= shows
+    direction, strict = U.friction_direction(q, qd)
     tau = rnea + fc * direction
     mismatch = np.where(strict, np.abs(tau - tau_written), np.maximum(np.abs(tau_written - rnea) - fc, 0.0))
     use = np.where(strict, np.abs(tau), np.abs(tau_written)) / robot.tau_max

@@ -407,9 +407,7 @@ def _inline(routines: dict, name: str, where: str, used: set, stack: tuple) -> t
         skipped.extend(replace(s, after=base + s.after) for s in sub_skipped)
         added.append((idx, line, len(sub)))
     out.extend(r.statements[pos:])
-    for s in r.skipped:
-        skipped.append(replace(s, after=s.after + sum(n for i, ln, n in added if i < s.after or
-                                                      (i == s.after and ln < s.line))))
+    skipped.extend(s.after_inlining(added) for s in r.skipped)
     skipped.sort(key=lambda s: s.after)
     return out, skipped
 

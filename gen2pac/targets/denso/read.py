@@ -483,7 +483,7 @@ def resolve_calls(prog: PacProgram, load: Callable[[str], PacProgram | None], _s
     def moved(s: Skipped) -> Skipped:
         if s.after < 0:
             return s
-        return replace(s, after=s.after + sum(n for i, ln, n in added if i < s.after or (i == s.after and ln < s.line)))
+        return s.after_inlining(added)
 
     skipped.extend(moved(s) for s in prog.skipped)
     skipped.sort(key=lambda s: s.after)

@@ -37,6 +37,23 @@ Interrupt = Callable[[], bool]
 _SLICE = 0.05  # s: longest single wait while an interrupt flag is watched
 
 
+def _recv(sock, deadline: float, interrupt: Interrupt | None) -> bytes:
+    """One ``recv`` before ``deadline`` (else BCapTimeout), waiting in slices of ``_SLICE`` while an
+    interrupt flag is watched (StreamInterrupted when it is set); other socket errors (OSError) go
+    to the caller, which names the transport."""
+    while True:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise BCapTimeout("timeout")
+        if interrupt is not None and interrupt():
+            raise StreamInterrupted("interrupted (Ctrl-C)")
+        sock.settimeout(min(left, _SLICE) if interrupt is not None else left)
+        try:
+            return sock.recv(65536)
+        except (socket.timeout, TimeoutError):
+            continue
+
+
 class TcpTransport:
     """A byte stream cut into packets at their length fields."""
 
@@ -62,23 +79,13 @@ class TcpTransport:
             raise BCapConnectionLost(f"connection to {self.peer} lost while sending ({exc.strerror or exc})") from None
 
     def _fill(self, deadline: float, interrupt: Interrupt | None) -> None:
-        while True:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                raise BCapTimeout("timeout")
-            if interrupt is not None and interrupt():
-                raise StreamInterrupted("interrupted (Ctrl-C)")
-            self.sock.settimeout(min(left, _SLICE) if interrupt is not None else left)
-            try:
-                chunk = self.sock.recv(65536)
-            except (socket.timeout, TimeoutError):
-                continue
-            except OSError as exc:
-                raise BCapConnectionLost(f"connection to {self.peer} lost ({exc.strerror or exc})") from None
-            if not chunk:
-                raise BCapConnectionLost(f"connection closed by {self.peer}")
-            self._buf += chunk
-            return
+        try:
+            chunk = _recv(self.sock, deadline, interrupt)
+        except OSError as exc:
+            raise BCapConnectionLost(f"connection to {self.peer} lost ({exc.strerror or exc})") from None
+        if not chunk:
+            raise BCapConnectionLost(f"connection closed by {self.peer}")
+        self._buf += chunk
 
     def recv_packet(self, deadline: float, resync: bool = False, interrupt: Interrupt | None = None) -> bytes:
         """The next packet's bytes. With ``resync``, bytes before an SOH and impossible length
@@ -139,21 +146,12 @@ class UdpTransport:
             raise BCapConnectionLost(f"UDP send to {self.peer} failed ({exc.strerror or exc})") from None
 
     def recv_packet(self, deadline: float, resync: bool = False, interrupt: Interrupt | None = None) -> bytes:
-        while True:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                raise BCapTimeout("timeout")
-            if interrupt is not None and interrupt():
-                raise StreamInterrupted("interrupted (Ctrl-C)")
-            self.sock.settimeout(min(left, _SLICE) if interrupt is not None else left)
-            try:
-                return self.sock.recv(65536)
-            except (socket.timeout, TimeoutError):
-                continue
-            except ConnectionRefusedError:
-                raise BCapConnectionLost(f"no b-CAP server answers at {self.peer} (UDP port unreachable)") from None
-            except OSError as exc:
-                raise BCapConnectionLost(f"UDP receive from {self.peer} failed ({exc.strerror or exc})") from None
+        try:
+            return _recv(self.sock, deadline, interrupt)
+        except ConnectionRefusedError:
+            raise BCapConnectionLost(f"no b-CAP server answers at {self.peer} (UDP port unreachable)") from None
+        except OSError as exc:
+            raise BCapConnectionLost(f"UDP receive from {self.peer} failed ({exc.strerror or exc})") from None
 
     def close(self) -> None:
         try:

@@ -1,9 +1,11 @@
-"""Golden files: the emitted programs of fixed jobs, byte for byte (see tests/golden_jobs.py)."""
+"""Golden files: the emitted files of fixed jobs (see tests/golden_jobs.py): programs and texts byte for
+byte, numeric tables value by value within a stated tolerance (tests/golden_compare.py)."""
 
 import os
 
 import pytest
 
+from golden_compare import difference
 from golden_jobs import GOLDEN, JOBS, job_files
 
 UPDATE = os.environ.get("GEN2PAC_UPDATE_GOLDEN") == "1"
@@ -22,7 +24,8 @@ def test_emitted_programs_match_golden_files(job):
     on_disk = {str(p.relative_to(root)): p.read_bytes() for p in root.rglob("*") if p.is_file()}
     assert sorted(on_disk) == sorted(files), "the set of emitted files changed"
     for rel in sorted(files):
-        assert files[rel] == on_disk[rel], f"{job}/{rel} differs from its golden file"
+        why = difference(rel, files[rel], on_disk[rel])
+        assert why is None, f"{job}/{rel} differs from its golden file: {why}"
 
 
 def test_golden_set_covers_every_target():

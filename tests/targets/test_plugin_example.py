@@ -21,6 +21,7 @@ import venv
 import pytest
 from click.testing import CliRunner
 
+from golden_compare import difference
 from paths import REPO
 
 pytestmark = pytest.mark.slow  # builds and installs a package, then plans the default move
@@ -81,8 +82,9 @@ def test_the_plugin_renders_its_golden_file_and_changes_nothing_else(env):
             (GOLDEN / "fanuc-tp" / name).write_bytes(data)
     for name, data in files.items():
         assert data == (GOLDEN / "fanuc-tp" / name).read_bytes(), f"plugin-fanuc/fanuc-tp/{name} differs"
-    for p in (DEFAULT / "denso-rc7").iterdir():  # gen2pac's own target, byte for byte as without the plug-in
-        assert (out / "denso-rc7" / p.name).read_bytes() == p.read_bytes(), p.name
+    for p in (DEFAULT / "denso-rc7").iterdir():  # gen2pac's own target, as without the plug-in
+        why = difference(p.name, (out / "denso-rc7" / p.name).read_bytes(), p.read_bytes())
+        assert why is None, f"{p.name}: {why}"
     plan = json.loads((out / "plan.json").read_text())
     assert plan["targets"] == ["denso-rc7", "fanuc-tp"]
     ex = plan["execution"]["fanuc-tp"]

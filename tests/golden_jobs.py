@@ -73,9 +73,10 @@ def _rendered(job: str) -> tuple[dict[str, bytes], dict]:
 
 
 def job_files(job: str) -> dict[str, bytes]:
-    """Every target's files for ``job`` (plan.json and the top-level CSV are not goldens: they are
-    covered by the determinism tests and change with any planner tweak)."""
-    return {k: v for k, v in _rendered(job)[0].items() if "/" in k}
+    """Every target's files for ``job`` and its plan.json (the top-level trajectory.csv is the csv
+    target's, report.html holds the same figures as plan.json; both are covered by the determinism
+    tests)."""
+    return {k: v for k, v in _rendered(job)[0].items() if "/" in k or k == "plan.json"}
 
 
 def job_plan(job: str) -> dict:

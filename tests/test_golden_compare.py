@@ -26,3 +26,14 @@ def test_a_table_with_other_rows_or_text_differs():
     assert difference("t.csv", ROW.replace("q1_rad", "q1_deg").encode(), ROW.encode()) is not None
     assert difference("t.csv", ROW.replace("0.000000,1,", "0.000000,2,").encode(), ROW.encode()) is not None
     assert difference("t.csv", ROW.replace("0.000000,1,", "0.000000,1.0,").encode(), ROW.encode()) is None
+
+
+def test_plan_json_numbers_within_the_tolerance_and_everything_else_exactly():
+    golden = b'{"duration_s": 1.368001, "program": "GAMOVE", "moves": [{"n": 21, "ok": true}]}'
+    assert difference("plan.json", b'{"duration_s": 1.3680011, "program": "GAMOVE", "moves": [{"n": 21, "ok": true}]}',
+                      golden) is None
+    assert "duration_s" in difference("plan.json", golden.replace(b"1.368001", b"1.369"), golden)
+    assert "moves[0].n" in difference("plan.json", golden.replace(b"21", b"22"), golden)
+    assert "moves[0].ok" in difference("plan.json", golden.replace(b"true", b"false"), golden)
+    assert "program" in difference("plan.json", golden.replace(b"GAMOVE", b"GAMOVE2"), golden)
+    assert difference("plan.json", golden.replace(b', "ok": true', b""), golden) is not None

@@ -248,6 +248,17 @@ def solutions(robot, pose: Sequence[float], convention: str, frame: str, near=No
     return _search(robot, pose, convention, frame, near=near).solutions
 
 
+def track(robot, frame: str, q_near: Sequence[float], position: Sequence[float], rotation: np.ndarray,
+          itmax: int = 100) -> tuple[np.ndarray, float]:
+    """One solution of FK(q) = (position m, rotation) for ``frame``, continued from ``q_near`` (URDF rad):
+    damped least squares from that one seed, no branch search, no range check (the caller follows a
+    path in small steps and checks the branch). Returns (q, |log6 error|) of the best iterate."""
+    _need_six(robot)
+    s = _solver(robot, frame)
+    oMdes = s.pin.SE3(np.asarray(rotation, dtype=float), np.asarray(position, dtype=float))
+    return s.lm(np.asarray(q_near, dtype=float), oMdes, itmax=itmax)
+
+
 def joint_distance(a: np.ndarray, b: np.ndarray) -> float:
     """The metric used to pick "the nearest" solution: Euclidean norm of the joint difference in
     URDF radians, d(a, b) = sqrt(sum_i (a_i - b_i)^2), no wrap-around (a 360 deg difference is a real

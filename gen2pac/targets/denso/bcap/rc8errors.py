@@ -43,7 +43,7 @@ CODES = {
                  "G 4.4; J"),
     0x84201486: ("Controller not in Auto mode or emergency stop", "JSK's driver waits here for the mode switch "
                  "back to Auto and the emergency stop released", "set the controller to Auto, release the "
-                 "emergency stop, {CLEAR}", "J"),
+                 f"emergency stop, {CLEAR}", "J"),
     0x83500121: ("Not in slave mode", "a slvMove reached a controller that is not (or no longer) in slave mode, "
                  "e.g. after it released slave mode on an earlier error", f"read the earlier error; {CLEAR}", "J"),
     0x83204231: ("Invalid command, everything stopped", "JSK's driver: an invalid command was sent and the "

@@ -11,7 +11,7 @@ import click
 from gen2pac.cli.common import handle_errors
 from gen2pac.errors import UserError
 from gen2pac.targets.denso import stream
-from gen2pac.targets.denso.bcap import DEFAULT_PORT, open_transport
+from gen2pac.targets.denso.bcap import DEFAULT_PORT, check_host, open_transport
 from gen2pac.targets.denso.stream import (
     DRY_CONTROLLER_HANDLE, DRY_ROBOT_HANDLE, MOVE_SPEED_PCT, SLAVE_AXES, START_TOLERANCE_DEG, DryRunController,
     PacketLog, SlaveSession, _fan_out, check_setpoints, load_job, resample,
@@ -87,6 +87,8 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
         raise UserError(f"--speed {speed:g}: give a percentage of the planned speed from 1 to 100")
     if dry_path is None and not host:
         raise UserError("give --host ADDRESS (the controller) or --dry-run FILE (no network)")
+    if host and dry_path is None:
+        check_host(host)  # a malformed name is bad input (exit 2), before anything is read or sent
     job = load_job(folder, robot_name, urdf)
     assumed = controller_note(job.robot)
     sp = resample(job, speed)

@@ -882,6 +882,38 @@ def test_connection_refused_is_one_line(short):
            "over TCP" in r.output
 
 
+@pytest.mark.parametrize("host, why", [
+    ("not..a..host", "an empty label"),
+    ("-rc8.local", "label '-rc8'"),
+    ("rc8 cell", "label 'rc8 cell'"),
+    ("a" * 64 + ".local", "is not 1 to 63"),
+])
+def test_malformed_host_is_bad_input_in_one_line(short, monkeypatch, host, why):
+    looked_up = []
+    monkeypatch.setattr(socket, "getaddrinfo", lambda *a, **k: looked_up.append(a) or [])
+    r = CliRunner().invoke(main, ["stream", str(short), "--host", host, "--yes"])
+    assert r.exit_code == 2, r.output
+    line = r.output.strip()
+    assert "\n" not in line and line.startswith(f"error: --host {host[:80]!r} is not an IP address or a host name")
+    assert why in line and "192.168.0.1" in line and looked_up == []  # refused before any look-up
+
+
+@pytest.mark.parametrize("udp", [False, True])
+def test_unresolvable_host_is_a_connection_failure_naming_it(short, monkeypatch, udp):
+    """The name service is not asked (tests use 127.0.0.1 only): getaddrinfo fails as it does for
+    a name nobody knows."""
+    def unknown(host, *a, **k):
+        raise socket.gaierror(socket.EAI_NONAME, "Name or service not known")
+
+    monkeypatch.setattr(socket, "getaddrinfo", unknown)
+    r = CliRunner().invoke(main, ["stream", str(short), "--host", "rc8.invalid", "--yes"] + (["--udp"] if udp else []))
+    assert r.exit_code == 4, r.output
+    line = r.output.strip()
+    assert "\n" not in line and "internal error" not in line
+    assert ("during connect, the robot did not move): cannot resolve the host name 'rc8.invalid' (Name or service "
+            "not known); check --host, or give the controller's IP address") in line
+
+
 @pytest.mark.slow
 def test_limits_failure_refuses_before_connecting(short):
     plan = json.loads((short / "plan.json").read_text())

@@ -6,12 +6,14 @@ UDP packet 503 bytes); the packet framing is in :mod:`gen2pac.targets.denso.bcap
 
 from __future__ import annotations
 
+import ipaddress
+import re
 import socket
 import struct
 import time
 from typing import Callable
 
-from gen2pac.errors import ControllerError, StreamInterrupted
+from gen2pac.errors import ControllerError, StreamInterrupted, UserError
 from gen2pac.targets.denso.bcap.codec import MIN_PACKET, SOH, BCapProtocolError
 
 # ---------------------------------------------------------------------------- errors
@@ -30,6 +32,54 @@ class BCapConnectionLost(ControllerError):
 MAX_PACKET = 16 * 1024 * 1024  # our own sanity bound on a reply's length field
 UDP_MAX_PACKET = 503  # orin_bcap dn_udp.h
 DEFAULT_PORT = 5007
+
+# ---------------------------------------------------------------------------- the address
+
+_LABEL = re.compile(r"[A-Za-z0-9](?:[A-Za-z0-9-]{0,61}[A-Za-z0-9])?")
+
+
+def check_host(host: str) -> str:
+    """``host`` if it is an IP address or a well-formed host name (RFC 1123: labels of 1 to 63
+    letters, digits and inner hyphens, at most 253 characters), else UserError naming it. Nothing
+    is looked up."""
+    try:
+        ipaddress.ip_address(host)
+        return host
+    except ValueError:
+        pass
+    name = host[:-1] if host.endswith(".") else host
+    labels = name.split(".")
+    why = None
+    if not name:
+        why = "it is empty"
+    elif len(name) > 253:
+        why = f"it has {len(name)} characters, at most 253 are allowed"
+    elif any(not label for label in labels):
+        why = "it has an empty label (two dots in a row, or a dot at the start)"
+    else:
+        bad = next((label for label in labels if not _LABEL.fullmatch(label)), None)
+        if bad is not None:
+            why = (f"its label {bad[:70]!r} is not 1 to 63 letters, digits or inner hyphens")
+    if why is None:
+        return host
+    raise UserError(f"--host {host[:80]!r} is not an IP address or a host name ({why}); give the controller's "
+                    "address, e.g. 192.168.0.1, or its host name")
+
+
+def _address(host: str, port: int, kind: str, family: int = socket.AF_UNSPEC) -> tuple:
+    """The first address ``host`` resolves to, else ControllerError naming the host (the name may
+    be right and the name service unreachable: a connection failure, exit 4)."""
+    check_host(host)
+    stype = socket.SOCK_DGRAM if kind == "UDP" else socket.SOCK_STREAM
+    try:
+        infos = socket.getaddrinfo(host, port, family, stype)
+    except (socket.gaierror, UnicodeError) as exc:
+        raise ControllerError(
+            f"cannot resolve the host name {host!r} ({getattr(exc, 'strerror', None) or exc}); check --host, or give "
+            "the controller's IP address"
+        ) from None
+    return infos[0]
+
 
 # ---------------------------------------------------------------------------- transports
 
@@ -61,8 +111,9 @@ class TcpTransport:
 
     def __init__(self, host: str, port: int, connect_timeout: float = 3.0):
         self.peer = f"{host}:{port}"
+        addr = _address(host, port, self.kind)[4]
         try:
-            self.sock = socket.create_connection((host, port), timeout=connect_timeout)
+            self.sock = socket.create_connection(addr[:2], timeout=connect_timeout)  # a numeric address: no lookup
         except OSError as exc:
             raise ControllerError(
                 f"cannot connect to {self.peer} over TCP ({exc.strerror or exc}); check --host / --port "
@@ -130,9 +181,10 @@ class UdpTransport:
 
     def __init__(self, host: str, port: int, connect_timeout: float = 3.0):
         self.peer = f"{host}:{port}"
+        addr = _address(host, port, self.kind, socket.AF_INET)[4]
         try:
             self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-            self.sock.connect((host, port))
+            self.sock.connect(addr)
         except OSError as exc:
             raise ControllerError(f"cannot address {self.peer} over UDP ({exc.strerror or exc}); check --host / --port") from None
 

@@ -15,6 +15,12 @@ when slave mode began: over a limit, 0x8420405n "Excessive command speed" or 0x8
 after the previous one while the robot moves (the last two points differ), 0x84201482 "Command
 value creation delay" (not while stopped). On such an error it releases slave mode: every further
 slvMove is answered 0x83500121. ``GetErrorDescription`` (Controller_Execute) answers the code's text.
+
+It reads each slvMove in the layout ``slvSendFormat`` set and answers in the one ``slvRecvFormat``
+set, built here from DENSO's driver's layout (denso_robot_core/src/denso_robot.cpp, read for the
+facts): without I/O bits one VT_R8 array; with Mini I/O (0x100) and / or Hand I/O (0x20) a VARIANT
+array of the VT_R8 array and one VT_I4 word per bit, Mini I/O first (``mini_io`` / ``hand_io`` are
+the input words it reports).
 """
 
 from __future__ import annotations
@@ -47,6 +53,7 @@ from gen2pac.targets.denso.bcap import (
     VT_BSTR,
     VT_I4,
     VT_R8,
+    VT_VARIANT,
     BCapProtocolError,
     Variant,
     decode_packet,
@@ -76,6 +83,8 @@ class Faults:
     malformed_at: int | None = None  # reply to point k with a broken packet (EOT byte wrong)
     executing_replies: int = 1  # S_EXECUTING replies before the final reply to Robot_Move
     success_code_at: int | None = None  # take point k but answer S_BUF_FULL (a success code, not S_OK)
+    slow_from: int | None = None  # take every point from k on, but reply ``slow_by`` seconds late
+    slow_by: float = 0.02
 
 
 @dataclass
@@ -101,9 +110,13 @@ class FakeRC8:
     command_accel: list | None = None  # deg/s^2 per axis
     command_period: float = 0.008
     underflow_s: float | None = None  # a later point while moving: command value creation delay
+    mini_io: int = 0x00A50003  # the Mini I/O ports 0-31 it reports (recv format bit 0x100)
+    answer_format: int | None = None  # answer slvMove in this receive format, whatever slvRecvFormat set
+    hand_io: int = 0x0000C100  # the Hand I/O ports it reports (recv format bit 0x20)
 
     def __post_init__(self):
         self.position = [float(x) for x in self.start_deg] + [0.0] * (8 - len(self.start_deg))
+        self.io_words: list[list[int]] = []  # the I/O words each slvMove carried (send format)
         self.requests: list[Request] = []
         self.slv_received: list[tuple[float, list[float]]] = []  # every slvMove, refused ones too
         self.taken: list[tuple[float, list[float]]] = []
@@ -330,6 +343,13 @@ class FakeRC8:
                     sa = max(sa, abs(pts[k][j] - 2 * pts[k - 1][j] + pts[k - 2][j]) / T ** 2 / self.command_accel[j])
         return sv, sa
 
+    def _answer(self, values) -> Variant:
+        """The slvMove reply in the receive format: the angles, then the Mini I/O and Hand I/O words."""
+        fmt = self.answer_format if self.answer_format is not None else self.formats.get("slvRecvFormat", 2)
+        angles = Variant.array(VT_R8, values)
+        words = ([Variant.i4(self.mini_io)] if fmt & 0x100 else []) + ([Variant.i4(self.hand_io)] if fmt & 0x20 else [])
+        return Variant.variants([angles] + words) if words else angles
+
     def _execute(self, p, command, reply, now):
         param = p.args[2] if len(p.args) > 2 else None
         f = self.faults
@@ -365,9 +385,18 @@ class FakeRC8:
         if command == "slvMove":
             if self.mode == 0 and self.controller_errors:
                 return [reply(E_NOT_SLAVE)]  # slave mode was released on an error
-            if self.mode != 0x202 or param is None or param.vt != (VT_R8 | VT_ARRAY) or len(param.value) != 9:
-                self.errors.append(f"slvMove {param} in mode {self.mode:#x}")
+            fmt = self.formats.get("slvSendFormat", 0)
+            words = (fmt & 0x100 != 0) + (fmt & 0x20 != 0)
+            pose, io = param, []
+            if words and param is not None and param.vt == (VT_VARIANT | VT_ARRAY) and len(param.value) == 1 + words \
+                    and all(v.vt == VT_I4 for v in param.value[1:]):
+                pose, io = param.value[0], [v.value for v in param.value[1:]]
+            if self.mode != 0x202 or pose is None or pose.vt != (VT_R8 | VT_ARRAY) or len(pose.value) != 9 \
+                    or (words and pose is param):
+                self.errors.append(f"slvMove {param} in mode {self.mode:#x} (send format {fmt})")
                 return [reply(E_FAIL)]
+            param = pose
+            self.io_words.append(io)
             values = list(param.value[:8])
             if param.value[8] != float(0x400000 | 0x3F):  # DENSO's option word, 6 axes
                 self.errors.append(f"slvMove option word {param.value[8]!r}")
@@ -400,9 +429,11 @@ class FakeRC8:
             t = time.monotonic()
             self.taken.append((t, values))
             self.position = values
-            out = reply(S_BUF_FULL if f.success_code_at == k else S_OK, args=[Variant.array(VT_R8, values)])
+            out = reply(S_BUF_FULL if f.success_code_at == k else S_OK, args=[self._answer(values)])
             if f.late_at == k:
                 return [("sleep", f.late_by), out]
+            if f.slow_from is not None and k >= f.slow_from:
+                return [("sleep", f.slow_by), out]
             if f.malformed_at == k:
                 bad = bytearray(out[1])
                 bad[-1] = 0x05  # EOT replaced: the length is right, the packet is not

@@ -13,8 +13,8 @@ from gen2pac.errors import UserError
 from gen2pac.targets.denso import stream
 from gen2pac.targets.denso.bcap import DEFAULT_PORT, check_host, open_transport
 from gen2pac.targets.denso.stream import (
-    DRY_CONTROLLER_HANDLE, DRY_ROBOT_HANDLE, MOVE_SPEED_PCT, SLAVE_AXES, START_TOLERANCE_DEG, DryRunController,
-    PacketLog, SlaveSession, _fan_out, check_setpoints, load_job, resample,
+    DRY_CONTROLLER_HANDLE, DRY_ROBOT_HANDLE, LATE_FACTOR, MAX_LATE, MOVE_SPEED_PCT, SLAVE_AXES, START_TOLERANCE_DEG,
+    DryRunController, PacketLog, SlaveSession, _fan_out, check_setpoints, formats_for, load_job, resample,
 )
 from gen2pac.targets.denso.stream.ramps import check_stop_ramps, stream_range
 from gen2pac.targets.denso.stream.setpoints import check_command
@@ -28,6 +28,26 @@ def ramp_text(ramps: dict, names) -> str:
     return (f"a stop at any setpoint ramps to rest within the range and torque limits ({ramps['ramps']} stop ramps "
             f"checked, at most {ramps['longest']} setpoints; peak torque {100 * tu:.1f} % ({names[jt]}), closest "
             f"{margin:.1f} deg to a range end ({names[jm]}))")
+
+
+def cycle_text(res) -> str:
+    """The measured reply-to-reply cycle against the planned period, in words."""
+    if not res.cycles:
+        return "reply-to-reply cycle not measured (one setpoint)"
+    return (f"measured reply-to-reply cycle median {1000 * res.cycle_median_s:.1f} ms, worst "
+            f"{1000 * res.cycle_worst_s:.1f} ms (planned {1000 * res.period:g} ms; {res.late} replies more than "
+            f"{LATE_FACTOR:g} periods after the previous)")
+
+
+def lag_warning(res) -> str | None:
+    """The warning when the replies lagged (median cycle over LATE_FACTOR x the period)."""
+    if not res.lagged:
+        return None
+    return (f"warning: the controller's replies lagged: measured median reply-to-reply cycle "
+            f"{1000 * res.cycle_median_s:.1f} ms against the planned {1000 * res.period:g} ms (over {LATE_FACTOR:g} x); "
+            f"the stream took {res.elapsed_s:.3f} s (measured) for {(res.sent - 1) * res.period:.3f} s of setpoints "
+            "(planned): the robot "
+            "did not follow the planned timing; stream from an unloaded PC on a direct wired link")
 
 
 def controller_note(robot) -> str:
@@ -59,6 +79,9 @@ def controller_note(robot) -> str:
 @click.option("--yes", "-y", is_flag=True, help="Do not ask for confirmation before the robot moves.")
 @click.option("--timeout", "timeout_ms", type=click.IntRange(1, 10000), default=50, show_default=True, metavar="MS",
               help="Longest wait for the reply to one setpoint; a later reply stops the run (slave mode is left).")
+@click.option("--max-late", type=click.IntRange(1, 1000000), default=MAX_LATE, show_default=True, metavar="N",
+              help=f"Stop (with the stop ramp) after N replies in a row that each came more than {LATE_FACTOR:g} "
+                   "control periods after the previous one: the robot no longer follows the planned timing.")
 @click.option("--log", "log_path", type=click.Path(dir_okay=False), metavar="FILE",
               help="Record every packet sent and received: seconds, direction, hex bytes, decoded call.")
 @click.option("--dry-run", "dry_path", type=click.Path(dir_okay=False), metavar="FILE",
@@ -69,8 +92,8 @@ def controller_note(robot) -> str:
 @click.option("--urdf", type=click.Path(dir_okay=False), metavar="PATH", help="Your own robot's URDF instead.")
 @click.option("--debug", is_flag=True, help="Show tracebacks.")
 @handle_errors
-def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_ms, log_path, dry_path, robot_name,
-                   urdf, debug):
+def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_ms, max_late, log_path, dry_path,
+                   robot_name, urdf, debug):
     """Run a planned trajectory on a DENSO RC8: b-CAP slave mode, one joint setpoint per 8 ms.
 
     FOLDER is the output folder of `gen2pac plan` (trajectory.csv, plan.json).
@@ -96,6 +119,10 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
     peaks = check_setpoints(job, sp)
     ramps = check_stop_ramps(job, sp)  # what a stop at any setpoint would send, checked like the trajectory
     names = job.robot.controller_names
+    formats = formats_for(job.robot)
+    io = [w for w in formats.words(formats.send)]
+    io_note = (f"; slvSendFormat {formats.send} / slvRecvFormat {formats.recv}" + (
+        f" (each setpoint writes the {' and '.join(io)} outputs as 0, as DENSO's driver does)" if io else ""))
     jt = max(range(len(names)), key=lambda j: peaks["torque"][j])
     jv = max(range(len(names)), key=lambda j: peaks["velocity"][j])
     (cv, jcv), (ca, jca) = cmd["speed"], cmd["acceleration"]
@@ -107,7 +134,7 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
         f"(planned {planned:.3f} s); peak torque {100 * peaks['torque'][jt]:.1f} % ({names[jt]}), "
         f"peak speed {100 * peaks['velocity'][jv]:.1f} % ({names[jv]}); peak command speed {100 * cv:.1f} % "
         f"({names[jcv]}), command acceleration {100 * ca:.1f} % ({names[jca]}) of the command limits "
-        f"({job.command.label}); {ramp_text(ramps, names)}"
+        f"({job.command.label}); {ramp_text(ramps, names)}{io_note}"
     )
     points = sp.deg.tolist()
     log = PacketLog(log_path) if log_path else None
@@ -118,7 +145,8 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
                 start = points[0] + [0.0] * max(SLAVE_AXES - len(points[0]), 0)
                 session = SlaveSession(lambda: DryRunController(start, udp), points, names,
                                        move_to_start=move_to_start, on_packet=_fan_out(dry, log),
-                                       limits=job.command, range_deg=tuple(map(list, stream_range(job))))
+                                       limits=job.command, range_deg=tuple(map(list, stream_range(job))),
+                                       formats=formats, max_late=max_late)
                 session.run()
             finally:
                 dry.close()
@@ -142,14 +170,18 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
                 sys.exit(1)
         session = SlaveSession(lambda: open_transport(host, port, udp), points, names,
                                move_to_start=move_to_start, slave_timeout=timeout_ms / 1000.0, on_packet=log,
-                               limits=job.command, range_deg=tuple(map(list, stream_range(job))))
+                               limits=job.command, range_deg=tuple(map(list, stream_range(job))),
+                               formats=formats, max_late=max_late)
         res = session.run()
     finally:
         if log is not None:
             log.close()
     click.echo(
-        f"streamed {res.sent} setpoints to {peer} in {res.elapsed_s:.3f} s (longest wait for a reply "
-        f"{1000 * res.longest_gap_s:.1f} ms{f', {res.buf_full} E_BUF_FULL resends' if res.buf_full else ''}); "
+        f"streamed {res.sent} setpoints to {peer} in {res.elapsed_s:.3f} s measured ({cycle_text(res)}; longest wait "
+        f"for a reply {1000 * res.longest_gap_s:.1f} ms{f', {res.buf_full} E_BUF_FULL resends' if res.buf_full else ''}); "
         f"{what}{f'; {res.approach} setpoints inserted from the measured start' if res.approach else ''}; "
         f"shutdown: {', '.join(res.shutdown)}.{assumed}"
     )
+    warning = lag_warning(res)
+    if warning:
+        click.echo(warning, err=True)

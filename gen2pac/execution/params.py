@@ -42,6 +42,9 @@ RAMP_S = 0.2  # s, see estimate_params
 REQUIRED = ("ptp_accel_deg_s2", "ptp_decel_deg_s2", "settle_s")  # a robot.toml gives all three or none
 STREAM = ("stream_speed_deg_s", "stream_accel_deg_s2", "stream_period_s")  # command limits: optional
 FIGURES = (*REQUIRED, "jerk_deg_s3", *STREAM)
+# b-CAP slave mode's data formats (targets/denso/stream/formats.py): read for streaming only, not
+# figures of the execution model (not in plan.json)
+FORMATS = ("slave_send_format", "slave_recv_format")
 
 
 @dataclass(frozen=True)
@@ -70,6 +73,9 @@ class ControllerParams:
     stream_speed: np.ndarray | None = None
     stream_accel: np.ndarray | None = None
     stream_period_s: float | None = None
+    slave_send_format: int | None = None
+    slave_recv_format: int | None = None
+    format_sources: dict[str, str] = field(default_factory=dict)
 
     @property
     def has_command_limits(self) -> bool:
@@ -160,19 +166,25 @@ def _check(table: dict, dof: int, where: str) -> dict[str, Any]:
     for key in ("settle_s", "stream_period_s"):
         if key in table:
             out[key] = float(table[key])
+    for key in FORMATS:
+        if key in table:
+            out[key] = int(table[key])
     if "estimated" in table:
         out["estimated"] = table["estimated"]
     given = table.get("provenance", {})
     if isinstance(given, str):
-        prov.update({k: given for k in FIGURES if k in table})
-    else:
-        unknown = sorted(set(given) - set(FIGURES))
-        if unknown:
-            raise UserError(f"{where}: provenance names unknown key {unknown[0]!r}; valid: {', '.join(FIGURES)}")
-        prov.update(given)
-    prov.update({k: table[f"{k}_source"] for k in FIGURES if f"{k}_source" in table})
+        given = {k: given for k in (*FIGURES, *FORMATS) if k in table}
+    unknown = sorted(set(given) - set(FIGURES) - set(FORMATS))
+    if unknown:
+        raise UserError(f"{where}: provenance names unknown key {unknown[0]!r}; valid: "
+                        f"{', '.join((*FIGURES, *FORMATS))}")
+    given = {**given, **{k: table[f"{k}_source"] for k in (*FIGURES, *FORMATS) if f"{k}_source" in table}}
+    prov.update({k: v for k, v in given.items() if k in FIGURES})
     if prov:
         out["provenance"] = prov
+    sources = {k: v for k, v in given.items() if k in FORMATS}
+    if sources:
+        out["format_sources"] = sources
     return out
 
 
@@ -191,6 +203,11 @@ def _apply(base: ControllerParams, values: dict[str, Any], origin: str) -> Contr
         stream_speed=values.get("stream_speed_deg_s", base.stream_speed),
         stream_accel=values.get("stream_accel_deg_s2", base.stream_accel),
         stream_period_s=values.get("stream_period_s", base.stream_period_s),
+        slave_send_format=values.get("slave_send_format", base.slave_send_format),
+        slave_recv_format=values.get("slave_recv_format", base.slave_recv_format),
+        format_sources={**base.format_sources, **values.get("format_sources", {}),
+                        **{k: f"given in {origin}" for k in FORMATS
+                           if k in values and k not in values.get("format_sources", {})}},
         # a user's file that gives every figure speaks for itself (e.g. a calibration, see
         # calibrate.py); a partial one leaves the rest as it was, estimated or not
         estimated=values.get("estimated", base.estimated and not all(k in values for k in REQUIRED)),

@@ -351,7 +351,7 @@ def _source_keys(names: tuple[str, ...]) -> tuple[Key, ...]:
 
 
 _CONTROLLER_KEYS = ("ptp_accel_deg_s2", "ptp_decel_deg_s2", "settle_s", "jerk_deg_s3", "stream_speed_deg_s",
-                    "stream_accel_deg_s2", "stream_period_s")
+                    "stream_accel_deg_s2", "stream_period_s", "slave_send_format", "slave_recv_format")
 
 # the [controller] table of robot.toml, and the whole of a --controller-params file (controller.py)
 CONTROLLER = Table((
@@ -373,6 +373,13 @@ CONTROLLER = Table((
             "(q[k+1] - 2 q[k] + q[k-1]) / period^2 a streamed setpoint may ask for (as above)"),
     Key("stream_period_s", Number(minimum=0.0, exclusive=True, unit="s"),
         doc="the control period of the controller's streaming interface, s (RC8 b-CAP slave: 0.008)"),
+    Key("slave_send_format", Integer(choices=(0, 32, 256, 288)),
+        doc="RC8 b-CAP slave mode's slvSendFormat: what each slvMove carries besides the pose: 0 nothing, "
+            "32 the Hand I/O word, 256 the Mini I/O word, 288 both (DENSO's ROS 2 README); gen2pac sends the "
+            "words as 0, as DENSO's driver does: those outputs are off while streaming (default 0)"),
+    Key("slave_recv_format", Integer(choices=(2, 34, 258, 290)),
+        doc="RC8 b-CAP slave mode's slvRecvFormat: what each slvMove reply holds besides the 8 joint angles: "
+            "2 nothing, 34 the Hand I/O word, 258 the Mini I/O word, 290 both (as above; default 2)"),
     *_source_keys(_CONTROLLER_KEYS),
     Key("estimated", Bool(), doc="true: these figures are estimates"),
     Key("provenance", AnyOf((Str(), Map(Str()))), doc="where these figures come from: one text, or a "

@@ -11,6 +11,7 @@ import csv
 import json
 import math
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -752,12 +753,18 @@ def test_late_reply(short):
 
 
 @pytest.mark.slow
-def test_malformed_reply(short):
-    with FakeRC8(START_DEG, period=0.0005, faults=Faults(malformed_at=4)) as srv:
+@pytest.mark.parametrize("fake, message", [
+    (dict(faults=Faults(malformed_at=4)), "stopped at setpoint 4 of 33 (3 confirmed): malformed reply to Robot_Execute "
+                                          "'slvMove': packet ends with 0x05, not EOT 0x04"),
+    # asked for slvRecvFormat 258, the fake answers in the layout of 2
+    (dict(answer_format=2), "stopped at setpoint 1 of 33 (1 confirmed): the slvMove reply holds R8[8] (-90.0, -90.0, "
+                            "0.0, 0.0, 0.0, 0.0, 0.0, 0.0); slvRecvFormat 258 gives [8 angles (R8), the Mini I/O word (I4)]"),
+], ids=["malformed", "another-layout"])
+def test_a_reply_the_session_cannot_read_stops_with_the_ramp(short, fake, message):
+    with FakeRC8(START_DEG, period=0.0005, **fake) as srv:
         r = stream_to(srv, short, "--yes")
     assert r.exit_code == 4
-    assert ("stopped at setpoint 4 of 33 (3 confirmed): malformed reply to Robot_Execute 'slvMove': packet ends "
-            "with 0x05, not EOT 0x04") in r.output
+    assert message in r.output
     assert RAMP_OK in r.output and shutdown_after_last_setpoint(srv) == SHUTDOWN
 
 
@@ -828,7 +835,9 @@ def test_dry_run_writes_exactly_what_a_run_sends(short, tmp_path, monkeypatch):
         dry.append(bytes.fromhex(hexpart))
         assert text == describe_request(decode_packet(dry[-1]))
     assert dry == real  # byte for byte (the fake hands out the dry run's stand-in handles)
-    assert lines[-1].endswith("Service_Stop()") and "'slvMove', R8[9] (" in lines[22]
+    # vs6556g: slvSendFormat 256, each slvMove the 9 values and the Mini I/O word (robot.toml [controller])
+    assert lines[-1].endswith("Service_Stop()") and "'slvMove', VARIANT[2] (R8[9] (" in lines[22]
+    assert lines[22].endswith(", 4194367.0), I4 0))")
 
 
 @pytest.mark.slow
@@ -836,7 +845,8 @@ def test_dry_run_of_the_default_job_carries_the_trajectory(planned, tmp_path):
     r = run("stream", planned, "--dry-run", tmp_path / "p.log")
     assert r.exit_code == 0, r.output
     pkts = [decode_packet(bytes.fromhex(ln.split("\t")[0])) for ln in (tmp_path / "p.log").read_text().splitlines()]
-    slv = [p.args[2].value for p in pkts if len(p.args) > 1 and p.args[1].value == "slvMove"]
+    # slvSendFormat 256 (vs6556g): each slvMove is [the 9 values, the Mini I/O word]
+    slv = [p.args[2].value[0].value for p in pkts if len(p.args) > 1 and p.args[1].value == "slvMove"]
     _, q = csv_columns(planned)
     c, e = stream.START_COPIES, stream.END_REPEATS
     assert np.array_equal(np.array(slv)[c:-e, :6], load_robot("vs6556g").to_controller_deg(q))
@@ -1142,3 +1152,109 @@ def test_a_robot_without_a_denso_controller_is_refused(tmp_path, short):
     r = run("stream", short, "--dry-run", tmp_path / "y.log")
     assert r.exit_code == 2 and "kuka-krc4" in r.output and "b-CAP slave mode, an RC8 feature" in r.output
     assert not (tmp_path / "y.log").exists()
+
+
+# ============================================================================ formats, J7 / J8, late replies (issue 24)
+
+
+def test_formats_encode_and_decode_as_denso_lays_them_out():
+    from gen2pac.targets.denso.stream.formats import SlaveFormats
+
+    nine = START_DEG + [0.0, 0.0, float(0x400000 | 0x3F)]
+    assert SlaveFormats(0, 2).move_param(nine) == Variant.array(VT_R8, nine)
+    assert SlaveFormats(256, 258).move_param(nine) == Variant.variants([Variant.array(VT_R8, nine), Variant.i4(0)])
+    assert SlaveFormats(288, 290).move_param(nine) == Variant.variants([Variant.array(VT_R8, nine), Variant.i4(0),
+                                                                      Variant.i4(0)])
+    eight = Variant.array(VT_R8, START_DEG + [0.0, 0.0])
+    assert SlaveFormats(0, 2).joints(eight) == (START_DEG + [0.0, 0.0], {})
+    assert SlaveFormats(256, 258).joints(Variant.variants([eight, Variant.i4(0x00A50003)])) == \
+        (START_DEG + [0.0, 0.0], {"Mini I/O": 0x00A50003})
+    assert SlaveFormats(288, 290).joints(Variant.variants([eight, Variant.i4(5), Variant.i4(7)]))[1] == \
+        {"Mini I/O": 5, "Hand I/O": 7}
+    for fmt, wrong in ((258, eight), (2, Variant.variants([eight, Variant.i4(0)])),
+                       (258, Variant.variants([Variant.array(VT_R8, START_DEG), Variant.i4(0)])), (2, None)):
+        with pytest.raises(Exception, match=f"slvRecvFormat {fmt} gives"):
+            SlaveFormats(0, fmt).joints(wrong)
+
+
+def test_vs_robot_formats_come_from_robot_toml_with_denso_s_vs060_values():
+    from gen2pac.execution.params import load_params
+    from gen2pac.model.schema import CONTROLLER, validate
+    from gen2pac.errors import UserError
+
+    f = stream.formats_for(load_robot("vs6556g"))
+    assert (f.send, f.recv) == (256, 258)
+    assert "denso_robot_ros2 denso_robot_control/README.md" in f.source and "VS-060" in f.source
+    f = stream.formats_for(load_robot("kr6r900"))  # no keys: the pose alone
+    assert (f.send, f.recv) == (0, 2) and "COBOTTA" in f.source
+    assert "slave_send_format" not in load_params(load_robot("vs6556g")).as_dict()  # not a plan.json figure
+    with pytest.raises(UserError, match="slave_send_format.*one of 0, 32, 256, 288"):
+        validate({"slave_send_format": 258}, CONTROLLER, "robot.toml [controller]")
+
+
+@pytest.mark.slow
+def test_vs_robot_streams_with_format_256_258_and_reads_the_replies_in_that_layout(short):
+    with FakeRC8(START_DEG, period=0.0005) as srv:
+        r = stream_to(srv, short, "--yes")
+    assert r.exit_code == 0, r.output
+    assert srv.formats == {"slvSendFormat": 256, "slvRecvFormat": 258} and srv.errors == []
+    assert [v for _, v in srv.taken] == expected_points(short)
+    assert srv.io_words == [[0]] * len(srv.slv_received)  # the Mini I/O word with every setpoint, 0
+    assert "slvSendFormat 256 / slvRecvFormat 258 (each setpoint writes the Mini I/O outputs as 0" in r.output
+
+
+@pytest.mark.slow
+def test_robot_without_formats_streams_the_pose_alone(short, monkeypatch):
+    from gen2pac.cli import stream as cli_stream
+    from gen2pac.targets.denso.stream.formats import SlaveFormats
+
+    monkeypatch.setattr(cli_stream, "formats_for", lambda robot: SlaveFormats())
+    with FakeRC8(START_DEG, period=0.0005) as srv:
+        r = stream_to(srv, short, "--yes")
+    assert r.exit_code == 0, r.output
+    assert srv.formats == {"slvSendFormat": 0, "slvRecvFormat": 2} and srv.errors == []
+    assert srv.io_words == [[]] * len(srv.slv_received) and "slvSendFormat 0 / slvRecvFormat 2;" in r.output
+
+
+@pytest.mark.slow
+def test_axes_beyond_the_robot_s_are_sent_as_0_as_denso_s_driver_does(short):
+    with FakeRC8(START_DEG + [12.5, -3.0], period=0.0005) as srv:  # the controller reports J7, J8
+        r = stream_to(srv, short, "--yes")
+    assert r.exit_code == 0, r.output
+    assert srv.slv_received and all(v[6:] == [0.0, 0.0] for _, v in srv.slv_received)
+
+
+@pytest.mark.slow
+def test_measured_cycle_is_reported_and_on_time_replies_raise_no_warning(short):
+    with FakeRC8(START_DEG, period=0.008) as srv:
+        r = stream_to(srv, short, "--yes")
+    assert r.exit_code == 0, r.output
+    m = re.search(r"measured reply-to-reply cycle median ([\d.]+) ms, worst ([\d.]+) ms \(planned 8 ms; (\d+) replies",
+                  r.output)
+    assert m and 6.0 < float(m.group(1)) < 12.0 and float(m.group(2)) >= float(m.group(1))
+    assert "warning" not in r.output
+
+
+@pytest.mark.slow
+def test_replies_each_20ms_late_are_measured_and_warned_about(short):
+    with FakeRC8(START_DEG, period=0.0005, faults=Faults(slow_from=1, slow_by=0.02)) as srv:
+        r = stream_to(srv, short, "--yes", "--max-late", "1000")
+    assert r.exit_code == 0, r.output
+    m = re.search(r"in ([\d.]+) s measured \(measured reply-to-reply cycle median ([\d.]+) ms, worst ([\d.]+) ms "
+                  r"\(planned 8 ms; (\d+) replies more than 1.5 periods", r.output)
+    assert m and float(m.group(2)) >= 20.0 and int(m.group(4)) == len(srv.taken) - 1
+    assert float(m.group(1)) >= 0.02 * (len(srv.taken) - 1)
+    assert "warning: the controller's replies lagged: measured median reply-to-reply cycle" in r.output
+    assert "against the planned 8 ms (over 1.5 x)" in r.output
+
+
+@pytest.mark.slow
+def test_consecutive_late_replies_stop_the_stream_with_the_stop_ramp(short):
+    with FakeRC8(START_DEG, period=0.0005, faults=Faults(slow_from=10, slow_by=0.02)) as srv:
+        r = stream_to(srv, short, "--yes")  # --max-late 5 by default
+    assert r.exit_code == 4
+    assert ("stopped at setpoint 14 of 33 (14 confirmed): 5 replies in a row came more than 1.5 x 8 ms after the "
+            "previous one") in r.output
+    assert RAMP_OK in r.output and shutdown_after_last_setpoint(srv) == SHUTDOWN
+    ramp = [v for _, v in srv.slv_received[14:]]
+    assert ramp and ramp[-1] == ramp[-2] == ramp[-3]  # decelerated to rest, the rest point repeated

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from gen2pac.targets.denso.stream.command import END_REPEATS, START_COPIES, CommandLimits, framed
+from gen2pac.targets.denso.stream.formats import SlaveFormats, formats_for
 from gen2pac.targets.denso.stream.plan import Job, Move, load_job
 from gen2pac.targets.denso.stream.session import (
     AFTER_MOVE_TOLERANCE_DEG,
     BUF_FULL_LIMIT,
     CONTROLLER_NAME,
-    DRY_CONTROLLER_HANDLE,
-    DRY_ROBOT_HANDLE,
+    LATE_FACTOR,
+    MAX_LATE,
     MACHINE,
     MODE_J_SYNC,
     MODE_OFF,
@@ -20,10 +21,14 @@ from gen2pac.targets.denso.stream.session import (
     SHUTDOWN_TIMEOUT,
     SLAVE_AXES,
     START_TOLERANCE_DEG,
-    DryRunController,
-    PacketLog,
     SessionResult,
     SlaveSession,
+)
+from gen2pac.targets.denso.stream.packets import (
+    DRY_CONTROLLER_HANDLE,
+    DRY_ROBOT_HANDLE,
+    DryRunController,
+    PacketLog,
     _fan_out,
 )
 from gen2pac.targets.denso.stream.setpoints import (
@@ -32,8 +37,8 @@ from gen2pac.targets.denso.stream.setpoints import (
 
 __all__ = [
     "END_REPEATS", "START_COPIES", "CommandLimits", "framed",
-    "Job", "Move", "load_job",
-    "AFTER_MOVE_TOLERANCE_DEG", "BUF_FULL_LIMIT", "CONTROLLER_NAME", "DRY_CONTROLLER_HANDLE", "DRY_ROBOT_HANDLE",
+    "SlaveFormats", "formats_for", "Job", "Move", "load_job",
+    "AFTER_MOVE_TOLERANCE_DEG", "BUF_FULL_LIMIT", "CONTROLLER_NAME", "LATE_FACTOR", "MAX_LATE", "DRY_CONTROLLER_HANDLE", "DRY_ROBOT_HANDLE",
     "MACHINE", "MODE_J_SYNC", "MODE_OFF", "MOVE_SPEED_PCT", "PROVIDER", "ROBOT_NAME", "SETUP_TIMEOUT",
     "SHUTDOWN_TIMEOUT", "SLAVE_AXES", "START_TOLERANCE_DEG", "DryRunController", "PacketLog", "SessionResult",
     "SlaveSession", "_fan_out",

@@ -1,4 +1,4 @@
-"""The b-CAP slave-mode session (:class:`SlaveSession`, its constants), the dry-run controller, the packet log.
+"""The b-CAP slave-mode session (:class:`SlaveSession`, its constants); the dry-run controller and the packet log are in :mod:`.packets`.
 
 The PC sends one joint setpoint per 8 ms control period (``slvMove``) in synchronous mode
 (``slvChangeMode 0x202``: pose type J, each ``slvMove`` answered once the controller has taken the
@@ -39,28 +39,26 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-from gen2pac.errors import ControllerError, Gen2pacError, InfeasibleError, StreamInterrupted, UserError
+from gen2pac.errors import ControllerError, Gen2pacError, InfeasibleError, StreamInterrupted
 from gen2pac.targets.denso.bcap.client import BCapClient, BCapFailure, handle_of
-from gen2pac.targets.denso.bcap.codec import (
-    VT_BSTR, VT_I4, VT_R8, Variant, decode_packet, describe_bytes, encode_packet,
-)
-from gen2pac.targets.denso.bcap.codes import (
-    CONTROLLER_CONNECT, CONTROLLER_GETROBOT, E_BUF_FULL, ROBOT_EXECUTE, ROBOT_MOVE, S_OK,
-)
+from gen2pac.targets.denso.bcap.codec import VT_BSTR, VT_I4, Variant
+from gen2pac.targets.denso.bcap.codes import E_BUF_FULL, S_OK
 from gen2pac.targets.denso.bcap.rc8errors import is_controller_error, next_step
 from gen2pac.targets.denso.bcap.transport import BCapConnectionLost
 from gen2pac.targets.denso.stream.command import END_REPEATS, approach, first_excess, framed, stop_ramp
+from gen2pac.targets.denso.stream.formats import SlaveFormats
 from gen2pac.targets.denso.stream.setpoints import PERIOD
 
 START_TOLERANCE_DEG = 0.5  # robot farther than this from the start on any axis: refuse (or --move-to-start)
 AFTER_MOVE_TOLERANCE_DEG = 0.1  # after the exact move to the start, every axis must be this close
 MOVE_SPEED_PCT = 10  # speed of the exact PTP move to the start
-SLAVE_AXES = 8  # slvMove carries 8 angles; axes beyond the robot's keep their current values
+SLAVE_AXES = 8  # slvMove carries 8 angles; axes beyond the robot's are sent as 0, as DENSO's driver does
 # ... and a 9th value, the option word DENSO's driver sends: 0x400000 | one bit per axis it commands
-# (DENSORobot/denso_robot_ros denso_robot_control/src/denso_robot_hw.cpp, write())
+# (DENSORobot/denso_robot_ros denso_robot_control/src/denso_robot_hw.cpp, write(): a pose of
+# JOINT_MAX = 8 values, zero beyond the robot's joints, their bits not set)
 SLAVE_OPTION = 0x400000
-SEND_FORMAT = 0  # slvSendFormat: the pose alone (no I/O), as DENSO's ROS 2 driver's send_format:=0
-RECV_FORMAT = 2  # slvRecvFormat: the joint angles (RECVFMT_POSE_J), as its recv_format:=2
+LATE_FACTOR = 1.5  # a reply more than 1.5 periods after the previous one is late (12 ms at 8 ms)
+MAX_LATE = 5  # consecutive late replies before the stream stops (the stop ramp); --max-late
 MODE_J_SYNC = 0x202  # slvChangeMode: pose type J (0x002) + synchronous (0x200)
 MODE_OFF = 0
 BUF_FULL_LIMIT = 25  # consecutive E_BUF_FULL replies to one point before giving up (200 ms)
@@ -70,8 +68,6 @@ CONTROLLER_NAME = "RC8"
 PROVIDER = "CaoProv.DENSO.VRC"
 MACHINE = "localhost"
 ROBOT_NAME = "Robot"
-DRY_CONTROLLER_HANDLE = 1  # --dry-run: stand-ins for the handles a controller assigns
-DRY_ROBOT_HANDLE = 2
 
 
 # ---------------------------------------------------------------------------- the session
@@ -99,6 +95,17 @@ class BufferStuck(ControllerError):
     """E_BUF_FULL more than BUF_FULL_LIMIT times in a row: the controller takes no points."""
 
 
+class RepliesLate(ControllerError):
+    """``max_late`` replies in a row came more than LATE_FACTOR periods after the previous one: the
+    robot no longer follows the planned timing. The stream stops with the stop ramp."""
+
+
+def _median(values: list[float]) -> float:
+    v = sorted(values)
+    n = len(v)
+    return 0.0 if not n else (v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2]))
+
+
 @dataclass
 class SessionResult:
     sent: int
@@ -107,6 +114,23 @@ class SessionResult:
     buf_full: int
     shutdown: list[str] = field(default_factory=list)
     approach: int = 0  # setpoints inserted from the measured start to the trajectory's first point
+    cycles: list[float] = field(default_factory=list)  # s, measured: reply-to-reply, one per setpoint after the first
+    period: float = PERIOD  # s, the planned cycle
+    late: int = 0  # replies more than LATE_FACTOR periods after the previous one
+    formats: tuple[int, int] = (0, 2)  # slvSendFormat, slvRecvFormat as sent
+
+    @property
+    def cycle_median_s(self) -> float:
+        return _median(self.cycles)
+
+    @property
+    def cycle_worst_s(self) -> float:
+        return max(self.cycles, default=0.0)
+
+    @property
+    def lagged(self) -> bool:
+        """The replies lagged: the measured median cycle is over LATE_FACTOR x the planned period."""
+        return bool(self.cycles) and self.cycle_median_s > LATE_FACTOR * self.period
 
 
 class SlaveSession:
@@ -167,8 +191,14 @@ class SlaveSession:
         sleep: Callable[[float], None] = time.sleep,
         limits=None,
         range_deg: tuple | None = None,
+        formats=None,
+        max_late: int = MAX_LATE,
     ):
         self.connect = connect
+        self.formats = formats if formats is not None else SlaveFormats()  # slvSendFormat / slvRecvFormat
+        self.max_late = max_late
+        self.cycles: list[float] = []
+        self.late = 0
         self.range_deg = range_deg  # (lo, hi) controller degrees per axis: a stop ramp keeps inside if it can
         self.traj = [list(map(float, p)) for p in points_deg]
         self.limits = limits  # command.CommandLimits or None
@@ -228,7 +258,8 @@ class SlaveSession:
             if bad:
                 raise ControllerError(f"all {self.total} setpoints were taken, but {shutdown}")
             return SessionResult(self.confirmed, self._t_end - self._t0, self._gap, self.buf_full, steps,
-                                 self.approach)
+                                 self.approach, list(self.cycles), self.period, self.late,
+                                 (self.formats.send, self.formats.recv))
         if isinstance(failure, KeyboardInterrupt):
             failure = StreamInterrupted("interrupted (Ctrl-C)")
         if not isinstance(failure, Gen2pacError):
@@ -294,7 +325,9 @@ class SlaveSession:
                 + f" (more than {START_TOLERANCE_DEG} deg); pass --move-to-start to move it there first "
                 f"(exact PTP at {MOVE_SPEED_PCT} % speed)"
             )
-        self.pad = (cur[self.dof:SLAVE_AXES] + [0.0] * SLAVE_AXES)[: max(SLAVE_AXES - self.dof, 0)]
+        # axes beyond the robot's: 0 and their option bits clear, as DENSO's driver sends them (its
+        # write(): a pose of 8 values, zero-filled); the controller's own J7 / J8 are not gen2pac's
+        self.pad = [0.0] * max(SLAVE_AXES - self.dof, 0)
         start = self.points[0]
         distance = max(abs(cur[j] - start[j]) for j in range(self.dof))
 
@@ -319,10 +352,10 @@ class SlaveSession:
         self.points = self._framed_from(measured[: self.dof])
         self._check_stop()
         # the formats first, as DENSO's driver does (denso_robot_core/src/denso_robot.cpp ChangeMode)
-        self.phase = f"slvSendFormat {SEND_FORMAT}"
-        c.robot_execute(self.h_robot, "slvSendFormat", Variant.i4(SEND_FORMAT), **kw)
-        self.phase = f"slvRecvFormat {RECV_FORMAT}"
-        c.robot_execute(self.h_robot, "slvRecvFormat", Variant.i4(RECV_FORMAT), **kw)
+        self.phase = f"slvSendFormat {self.formats.send}"
+        c.robot_execute(self.h_robot, "slvSendFormat", Variant.i4(self.formats.send), **kw)
+        self.phase = f"slvRecvFormat {self.formats.recv}"
+        c.robot_execute(self.h_robot, "slvRecvFormat", Variant.i4(self.formats.recv), **kw)
         self.phase = f"slvChangeMode 0x{MODE_J_SYNC:X}"
         self.slave_entered = True
         c.robot_execute(self.h_robot, "slvChangeMode", Variant.i4(MODE_J_SYNC), **kw)
@@ -358,8 +391,9 @@ class SlaveSession:
         return seq
 
     def _send_point(self, c, point, timeout) -> Any:
-        """One slvMove (9 values: 8 angles and the option word), E_BUF_FULL handled; the reply."""
-        param = Variant.array(VT_R8, point[: self.dof] + self.pad + [self.option])
+        """One slvMove (9 values: 8 angles and the option word, and the send format's I/O words),
+        E_BUF_FULL handled; the reply."""
+        param = self.formats.move_param(point[: self.dof] + self.pad + [self.option])
         self.sent = (self.sent + [point])[-2:]
         full = 0
         while True:
@@ -377,17 +411,41 @@ class SlaveSession:
                 self.sleep(self.period)  # one period, then the same point again: it was not taken
 
     def _stream(self, c) -> None:
+        """Every setpoint, its reply decoded by the receive format; the reply-to-reply cycle measured.
+        A reply more than LATE_FACTOR periods after the previous one is late (an interval in which
+        gen2pac itself waited, after E_BUF_FULL or another success code, is not counted); ``max_late``
+        late replies in a row stop the run (RepliesLate: the stop ramp follows)."""
         last = self._t0
+        previous: float | None = None
+        waited = False
+        run = 0
         for k, point in enumerate(self.points, start=1):
             self.k = k
             self._check_stop()
+            full = self.buf_full
             reply = self._send_point(c, point, self.slave_timeout)
             self.confirmed = k
             now = time.monotonic()
             self._gap = max(self._gap, now - last)
             last = now
+            self.formats.joints(reply.value)  # the layout the receive format gives, else stop
+            waited = waited or self.buf_full != full
+            if previous is not None:
+                cycle = now - previous
+                self.cycles.append(cycle)
+                late = cycle > LATE_FACTOR * self.period and not waited
+                self.late += late
+                run = run + 1 if late else 0
+                if run >= self.max_late:
+                    raise RepliesLate(
+                        f"{run} replies in a row came more than {LATE_FACTOR:g} x {1000 * self.period:g} ms after the "
+                        f"previous one (the last {1000 * cycle:.1f} ms, measured): the robot no longer follows the "
+                        f"planned timing; stream from an unloaded PC on a direct wired link, or allow more with "
+                        f"--max-late")
+            previous, waited = now, False
             if reply.code != S_OK:
                 self.sleep(self.period)  # e.g. S_BUF_FULL: taken, but give the controller a period
+                waited = True
 
     def _shutdown(self) -> list[str]:
         steps: list[str] = []
@@ -457,84 +515,3 @@ class SlaveSession:
             return None
         v = reply.value
         return v.value if v is not None and v.vt == VT_BSTR and not v.is_array and v.value else None
-
-
-# ---------------------------------------------------------------------------- dry run and log
-
-
-class DryRunController:
-    """A stand-in transport for ``--dry-run``: answers every request S_OK at once, as a controller
-    would that gives handle 1 to the controller and 2 to the robot and reports the robot at the
-    trajectory's start. Nothing leaves the process."""
-
-    peer = "dry run"
-
-    def __init__(self, position_deg: list[float], udp: bool = False):
-        self.kind = "UDP" if udp else "TCP"
-        self.position = [float(x) for x in position_deg]
-        self._replies: list[bytes] = []
-
-    def send(self, data: bytes, timeout: float = 0.0) -> None:
-        p = decode_packet(data)
-        ret: list[Variant] = []
-        if p.code == CONTROLLER_CONNECT:
-            ret = [Variant.i4(DRY_CONTROLLER_HANDLE)]
-        elif p.code == CONTROLLER_GETROBOT:
-            ret = [Variant.i4(DRY_ROBOT_HANDLE)]
-        elif p.code == ROBOT_MOVE and len(p.args) > 2 and p.args[2].vt == VT_BSTR:
-            text = str(p.args[2].value)
-            if text.startswith("@E J(") and text.endswith(")"):
-                values = [float(x) for x in text[5:-1].split(",")]
-                self.position[: len(values)] = values  # it moved there: CurJnt reports the pose as sent
-        elif p.code == ROBOT_EXECUTE and len(p.args) > 1 and p.args[1].value == "CurJnt":
-            ret = [Variant.array(VT_R8, self.position)]
-        self._replies.append(encode_packet(p.serial, S_OK, ret, p.reserved))
-
-    def recv_packet(self, deadline: float, resync: bool = False, interrupt=None) -> bytes:
-        return self._replies.pop(0)
-
-    def close(self) -> None:
-        pass
-
-
-class PacketLog:
-    """``--log``: ``seconds<TAB>send|recv<TAB>hex<TAB>decoded`` per packet (seconds since the log
-    was opened, monotonic clock), after one ``#`` header line with the wall-clock start.
-    ``dry=True`` (``--dry-run``): sent packets only, ``hex<TAB>decoded``, no header."""
-
-    def __init__(self, path, dry: bool = False):
-        self.dry = dry
-        try:
-            self.fh = open(path, "w", encoding="utf-8", newline="\n")
-        except OSError as exc:
-            raise UserError(f"cannot write {str(path)!r} ({exc.strerror or exc})") from None
-        self.t0 = time.monotonic()
-        self.count = 0
-        if not dry:
-            stamp = time.strftime("%Y-%m-%dT%H:%M:%S%z")
-            self.fh.write(f"# gen2pac stream log, started {stamp}; columns: seconds, direction, hex bytes, decoded\n")
-
-    def __call__(self, direction: str, data: bytes) -> None:
-        text = describe_bytes(data, request=direction == "send")
-        if self.dry:
-            if direction == "send":
-                self.fh.write(f"{data.hex()}\t{text}\n")
-                self.count += 1
-            return
-        self.fh.write(f"{time.monotonic() - self.t0:.6f}\t{direction}\t{data.hex()}\t{text}\n")
-        self.count += 1
-
-    def close(self) -> None:
-        self.fh.close()
-
-
-def _fan_out(*hooks):
-    hooks = [h for h in hooks if h is not None]
-    if not hooks:
-        return None
-
-    def call(direction, data):
-        for h in hooks:
-            h(direction, data)
-
-    return call

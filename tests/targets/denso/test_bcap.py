@@ -989,10 +989,12 @@ def test_stream_is_registered_and_cheap_to_import():
     assert out.stdout.strip() == "[]"
     r = run("stream", "--help")
     assert r.exit_code == 0
-    for opt in ("--host", "--port", "--udp", "--speed", "--move-to-start", "--yes", "--timeout", "--log", "--dry-run",
+    for opt in ("--host", "--port", "--udp", "--speed", "--move-to-start", "--yes", "--timeout", "--max-late", "--log",
+                "--dry-run",
                 "--robot", "--urdf"):
         assert opt in r.output
     assert "[default: 5007" in r.output and "[default: 100.0]" in r.output and "[default: 50;" in r.output
+    assert "[default: 5;" in r.output or "[default: 5]" in r.output
 
 
 def test_each_move_is_checked_with_the_payload_it_carries(tmp_path):

@@ -99,6 +99,7 @@ __all__ = [
     "VT_UI4", "VT_UI8", "VT_VARIANT", "BCapProtocolError", "Packet", "Variant", "decode_packet",
     "decode_variant", "describe_bytes", "describe_reply", "describe_request", "describe_variant",
     "encode_packet", "encode_variant", "DEFAULT_PORT", "MAX_PACKET", "UDP_MAX_PACKET", "BCapConnectionLost",
-    "BCapTimeout", "Interrupt", "TcpTransport", "UdpTransport", "check_host", "open_transport", "BCapClient", "BCapFailure",
+    "BCapTimeout", "Interrupt", "TcpTransport", "UdpTransport", "check_host", "open_transport", "BCapClient",
+    "BCapFailure",
     "PacketHook", "handle_of",
 ]

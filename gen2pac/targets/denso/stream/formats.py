@@ -1,4 +1,4 @@
-"""The slave-mode data formats (``slvSendFormat`` / ``slvRecvFormat``): what a ``slvMove`` carries and what its reply holds.
+"""b-CAP slave mode's data formats (``slvSendFormat`` / ``slvRecvFormat``): a ``slvMove``'s layout and its reply's.
 
 Per robot, robot.toml ``[controller]`` ``slave_send_format`` / ``slave_recv_format`` with their
 sources (:func:`formats_for`); a robot without them streams the pose alone (0 / 2).

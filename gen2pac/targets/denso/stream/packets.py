@@ -1,4 +1,4 @@
-"""``gen2pac stream --dry-run`` and ``--log``: the stand-in controller (:class:`DryRunController`) and the packet log (:class:`PacketLog`).
+"""``gen2pac stream --dry-run`` and ``--log``: the stand-in controller and the packet log.
 
 Module level imports are the standard library and the b-CAP codec only (``gen2pac --help`` stays cheap).
 """

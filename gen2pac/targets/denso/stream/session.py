@@ -1,4 +1,4 @@
-"""The b-CAP slave-mode session (:class:`SlaveSession`, its constants); the dry-run controller and the packet log are in :mod:`.packets`.
+"""The b-CAP slave-mode session (:class:`SlaveSession`, its constants; the dry run and the log: :mod:`.packets`).
 
 The PC sends one joint setpoint per 8 ms control period (``slvMove``) in synchronous mode
 (``slvChangeMode 0x202``: pose type J, each ``slvMove`` answered once the controller has taken the
@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import contextlib
 import signal
+import statistics
 import threading
 import time
 from dataclasses import dataclass, field
@@ -100,12 +101,6 @@ class RepliesLate(ControllerError):
     robot no longer follows the planned timing. The stream stops with the stop ramp."""
 
 
-def _median(values: list[float]) -> float:
-    v = sorted(values)
-    n = len(v)
-    return 0.0 if not n else (v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2]))
-
-
 @dataclass
 class SessionResult:
     sent: int
@@ -117,11 +112,10 @@ class SessionResult:
     cycles: list[float] = field(default_factory=list)  # s, measured: reply-to-reply, one per setpoint after the first
     period: float = PERIOD  # s, the planned cycle
     late: int = 0  # replies more than LATE_FACTOR periods after the previous one
-    formats: tuple[int, int] = (0, 2)  # slvSendFormat, slvRecvFormat as sent
 
     @property
     def cycle_median_s(self) -> float:
-        return _median(self.cycles)
+        return statistics.median(self.cycles) if self.cycles else 0.0
 
     @property
     def cycle_worst_s(self) -> float:
@@ -258,8 +252,7 @@ class SlaveSession:
             if bad:
                 raise ControllerError(f"all {self.total} setpoints were taken, but {shutdown}")
             return SessionResult(self.confirmed, self._t_end - self._t0, self._gap, self.buf_full, steps,
-                                 self.approach, list(self.cycles), self.period, self.late,
-                                 (self.formats.send, self.formats.recv))
+                                 self.approach, list(self.cycles), self.period, self.late)
         if isinstance(failure, KeyboardInterrupt):
             failure = StreamInterrupted("interrupted (Ctrl-C)")
         if not isinstance(failure, Gen2pacError):

@@ -13,7 +13,7 @@ from gen2pac.errors import UserError
 from gen2pac.targets.denso import stream
 from gen2pac.targets.denso.bcap import DEFAULT_PORT, check_host, open_transport
 from gen2pac.targets.denso.stream import (
-    DRY_CONTROLLER_HANDLE, DRY_ROBOT_HANDLE, LATE_FACTOR, MAX_LATE, MOVE_SPEED_PCT, SLAVE_AXES, START_TOLERANCE_DEG,
+    DRY_CONTROLLER_HANDLE, DRY_ROBOT_HANDLE, LATE_FACTOR, MAX_LATE, MOVE_SPEED_PCT, STRETCH_FACTOR, SLAVE_AXES, START_TOLERANCE_DEG,
     DryRunController, PacketLog, SlaveSession, _fan_out, check_setpoints, formats_for, load_job, resample,
 )
 from gen2pac.targets.denso.stream.ramps import check_stop_ramps, stream_range
@@ -40,11 +40,17 @@ def cycle_text(res) -> str:
 
 
 def lag_warning(res) -> str | None:
-    """The warning when the replies lagged (median cycle over LATE_FACTOR x the period)."""
+    """The warning when the replies lagged (SessionResult.lagged: the median cycle over LATE_FACTOR x
+    the period, or all of them over STRETCH_FACTOR x the planned time)."""
     if not res.lagged:
         return None
-    return (f"warning: the controller's replies lagged: measured median reply-to-reply cycle "
-            f"{1000 * res.cycle_median_s:.1f} ms against the planned {1000 * res.period:g} ms (over {LATE_FACTOR:g} x); "
+    if res.cycle_median_s > LATE_FACTOR * res.period:
+        how = (f"measured median reply-to-reply cycle {1000 * res.cycle_median_s:.1f} ms against the planned "
+               f"{1000 * res.period:g} ms (over {LATE_FACTOR:g} x)")
+    else:
+        how = (f"{res.late} late replies made the reply-to-reply cycles together {100 * (res.stretch - 1):.0f} % "
+               f"longer than planned (over {100 * (STRETCH_FACTOR - 1):.0f} %)")
+    return (f"warning: the controller's replies lagged: {how}; "
             f"the stream took {res.elapsed_s:.3f} s (measured) for {(res.sent - 1) * res.period:.3f} s of setpoints "
             "(planned): the robot "
             "did not follow the planned timing; stream from an unloaded PC on a direct wired link")

@@ -835,9 +835,9 @@ def test_dry_run_writes_exactly_what_a_run_sends(short, tmp_path, monkeypatch):
         dry.append(bytes.fromhex(hexpart))
         assert text == describe_request(decode_packet(dry[-1]))
     assert dry == real  # byte for byte (the fake hands out the dry run's stand-in handles)
-    # vs6556g: slvSendFormat 256, each slvMove the 9 values and the Mini I/O word (robot.toml [controller])
-    assert lines[-1].endswith("Service_Stop()") and "'slvMove', VARIANT[2] (R8[9] (" in lines[22]
-    assert lines[22].endswith(", 4194367.0), I4 0))")
+    # vs6556g: slvSendFormat 0, each slvMove the 9 values alone (robot.toml [controller]: no output written)
+    assert lines[-1].endswith("Service_Stop()") and "'slvMove', R8[9] (" in lines[22]
+    assert lines[22].endswith(", 4194367.0))")
 
 
 @pytest.mark.slow
@@ -845,8 +845,8 @@ def test_dry_run_of_the_default_job_carries_the_trajectory(planned, tmp_path):
     r = run("stream", planned, "--dry-run", tmp_path / "p.log")
     assert r.exit_code == 0, r.output
     pkts = [decode_packet(bytes.fromhex(ln.split("\t")[0])) for ln in (tmp_path / "p.log").read_text().splitlines()]
-    # slvSendFormat 256 (vs6556g): each slvMove is [the 9 values, the Mini I/O word]
-    slv = [p.args[2].value[0].value for p in pkts if len(p.args) > 1 and p.args[1].value == "slvMove"]
+    # slvSendFormat 0 (vs6556g): each slvMove is the 9 values
+    slv = [p.args[2].value for p in pkts if len(p.args) > 1 and p.args[1].value == "slvMove"]
     _, q = csv_columns(planned)
     c, e = stream.START_COPIES, stream.END_REPEATS
     assert np.array_equal(np.array(slv)[c:-e, :6], load_robot("vs6556g").to_controller_deg(q))
@@ -1179,14 +1179,15 @@ def test_formats_encode_and_decode_as_denso_lays_them_out():
             SlaveFormats(0, fmt).joints(wrong)
 
 
-def test_vs_robot_formats_come_from_robot_toml_with_denso_s_vs060_values():
+def test_vs_robot_formats_come_from_robot_toml_receiving_as_denso_documents_sending_no_outputs():
     from gen2pac.execution.params import load_params
     from gen2pac.model.schema import CONTROLLER, validate
     from gen2pac.errors import UserError
 
     f = stream.formats_for(load_robot("vs6556g"))
-    assert (f.send, f.recv) == (256, 258)
+    assert (f.send, f.recv) == (0, 258)  # 256 would write Mini I/O outputs 16-31 as 0 with every setpoint
     assert "denso_robot_ros2 denso_robot_control/README.md" in f.source and "VS-060" in f.source
+    assert "gripper" in f.source
     f = stream.formats_for(load_robot("kr6r900"))  # no keys: the pose alone
     assert (f.send, f.recv) == (0, 2) and "COBOTTA" in f.source
     assert "slave_send_format" not in load_params(load_robot("vs6556g")).as_dict()  # not a plan.json figure
@@ -1195,12 +1196,25 @@ def test_vs_robot_formats_come_from_robot_toml_with_denso_s_vs060_values():
 
 
 @pytest.mark.slow
-def test_vs_robot_streams_with_format_256_258_and_reads_the_replies_in_that_layout(short):
+def test_vs_robot_streams_with_format_0_258_and_reads_the_replies_in_that_layout(short):
+    with FakeRC8(START_DEG, period=0.0005) as srv:
+        r = stream_to(srv, short, "--yes")
+    assert r.exit_code == 0, r.output
+    assert srv.formats == {"slvSendFormat": 0, "slvRecvFormat": 258} and srv.errors == []
+    assert [v for _, v in srv.taken] == expected_points(short)
+    assert srv.io_words == [[]] * len(srv.slv_received)  # no output word with any setpoint
+
+
+@pytest.mark.slow
+def test_a_send_format_with_mini_io_writes_the_outputs_as_0_and_says_so(short, monkeypatch):
+    from gen2pac.cli import stream as cli_stream
+    from gen2pac.targets.denso.stream.formats import SlaveFormats
+
+    monkeypatch.setattr(cli_stream, "formats_for", lambda robot: SlaveFormats(256, 258, "a user's robot.toml"))
     with FakeRC8(START_DEG, period=0.0005) as srv:
         r = stream_to(srv, short, "--yes")
     assert r.exit_code == 0, r.output
     assert srv.formats == {"slvSendFormat": 256, "slvRecvFormat": 258} and srv.errors == []
-    assert [v for _, v in srv.taken] == expected_points(short)
     assert srv.io_words == [[0]] * len(srv.slv_received)  # the Mini I/O word with every setpoint, 0
     assert "slvSendFormat 256 / slvRecvFormat 258 (each setpoint writes the Mini I/O outputs as 0" in r.output
 
@@ -1248,6 +1262,20 @@ def test_replies_each_20ms_late_are_measured_and_warned_about(short):
     assert float(m.group(1)) >= 0.02 * (len(srv.taken) - 1)
     assert "warning: the controller's replies lagged: measured median reply-to-reply cycle" in r.output
     assert "against the planned 8 ms (over 1.5 x)" in r.output
+
+
+def test_a_few_late_replies_that_stretch_the_motion_are_warned_about_though_the_median_is_on_time():
+    from gen2pac.cli.stream import lag_warning
+    from gen2pac.targets.denso.stream.session import SessionResult
+
+    # 43 of 177 replies 13 ms after the previous (the fake RC8 with each reply 5 ms late): median 8 ms, 15 % longer
+    res = SessionResult(sent=178, elapsed_s=1.65, longest_gap_s=0.013, buf_full=0, cycles=[0.008] * 134 + [0.0133] * 43,
+                        late=43)
+    assert res.cycle_median_s == 0.008 and res.lagged
+    assert lag_warning(res).startswith("warning: the controller's replies lagged: 43 late replies made the "
+                                       "reply-to-reply cycles together 16 % longer than planned (over 10 %)")
+    on_time = SessionResult(sent=178, elapsed_s=1.42, longest_gap_s=0.01, buf_full=0, cycles=[0.008] * 170 + [0.01] * 7)
+    assert not on_time.lagged and lag_warning(on_time) is None
 
 
 @pytest.mark.slow

@@ -11,6 +11,7 @@ from gen2pac.targets.denso.stream.session import (
     CONTROLLER_NAME,
     LATE_FACTOR,
     MAX_LATE,
+    STRETCH_FACTOR,
     MACHINE,
     MODE_J_SYNC,
     MODE_OFF,
@@ -38,7 +39,7 @@ from gen2pac.targets.denso.stream.setpoints import (
 __all__ = [
     "END_REPEATS", "START_COPIES", "CommandLimits", "framed",
     "SlaveFormats", "formats_for", "Job", "Move", "load_job",
-    "AFTER_MOVE_TOLERANCE_DEG", "BUF_FULL_LIMIT", "CONTROLLER_NAME", "LATE_FACTOR", "MAX_LATE",
+    "AFTER_MOVE_TOLERANCE_DEG", "BUF_FULL_LIMIT", "CONTROLLER_NAME", "LATE_FACTOR", "MAX_LATE", "STRETCH_FACTOR",
     "DRY_CONTROLLER_HANDLE", "DRY_ROBOT_HANDLE",
     "MACHINE", "MODE_J_SYNC", "MODE_OFF", "MOVE_SPEED_PCT", "PROVIDER", "ROBOT_NAME", "SETUP_TIMEOUT",
     "SHUTDOWN_TIMEOUT", "SLAVE_AXES", "START_TOLERANCE_DEG", "DryRunController", "PacketLog", "SessionResult",

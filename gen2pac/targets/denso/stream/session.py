@@ -60,6 +60,7 @@ SLAVE_AXES = 8  # slvMove carries 8 angles; axes beyond the robot's are sent as 
 SLAVE_OPTION = 0x400000
 LATE_FACTOR = 1.5  # a reply more than 1.5 periods after the previous one is late (12 ms at 8 ms)
 MAX_LATE = 5  # consecutive late replies before the stream stops (the stop ramp); --max-late
+STRETCH_FACTOR = 1.1  # the replies together took over 10 % longer than the planned periods: lagged
 MODE_J_SYNC = 0x202  # slvChangeMode: pose type J (0x002) + synchronous (0x200)
 MODE_OFF = 0
 BUF_FULL_LIMIT = 25  # consecutive E_BUF_FULL replies to one point before giving up (200 ms)
@@ -122,9 +123,17 @@ class SessionResult:
         return max(self.cycles, default=0.0)
 
     @property
+    def stretch(self) -> float:
+        """The measured reply-to-reply time over the planned periods it stands for (1.0: on time)."""
+        return sum(self.cycles) / (len(self.cycles) * self.period) if self.cycles else 1.0
+
+    @property
     def lagged(self) -> bool:
-        """The replies lagged: the measured median cycle is over LATE_FACTOR x the planned period."""
-        return bool(self.cycles) and self.cycle_median_s > LATE_FACTOR * self.period
+        """The replies lagged: the measured median cycle is over LATE_FACTOR x the planned period, or
+        all the cycles together over STRETCH_FACTOR x the planned time (a few late replies among
+        many on time leave the median at the period and still stretch the motion)."""
+        return bool(self.cycles) and (self.cycle_median_s > LATE_FACTOR * self.period
+                                      or self.stretch > STRETCH_FACTOR)
 
 
 class SlaveSession:

@@ -396,6 +396,14 @@ class Segment:
     time_s: float
 
 
+def peak_index(fractions) -> int:
+    """The joint (index) that a summary or a program header names as the peak use of a limit:
+    the highest use as printed (``97.3 %``, 0.1 % steps), the lowest joint number on ties, so
+    every place names the same joint when two are printed at the same percentage."""
+    shown = [round(100.0 * float(x), 1) for x in fractions]
+    return shown.index(max(shown))
+
+
 @dataclass(frozen=True)
 class LimitUse:
     """Peak use of one joint's limits along the verified trajectory, fractions (1.0 = at the limit).
@@ -408,6 +416,12 @@ class LimitUse:
     torque: float
     velocity: float
     acceleration: float | None
+
+
+def peak_use(uses, kind: str) -> LimitUse:
+    """Of the joints' ``uses`` (LimitUse), the one :func:`peak_index` names for ``kind``
+    ("torque", "velocity" or "acceleration")."""
+    return uses[peak_index([getattr(u, kind) for u in uses])]
 
 
 @dataclass(frozen=True)
@@ -504,5 +518,6 @@ class Program:
         return tuple(s for leg in self.legs for s in leg.segments)
 
     def peak(self, kind: str) -> LimitUse:
-        """The joint with the highest use of ``kind`` ("torque" or "velocity"); the first on ties."""
-        return max(self.limit_use, key=lambda u: getattr(u, kind))
+        """The joint with the highest use of ``kind`` ("torque" or "velocity") as printed; the
+        lowest joint number on ties (:func:`peak_index`)."""
+        return peak_use(self.limit_use, kind)

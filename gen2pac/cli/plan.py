@@ -141,9 +141,11 @@ def summary_lines(robot, plans, plan_data: dict, method: str, out_path, quiet: b
                                  f"({leg['naive_predicted_s']:.3f} s) on the virtual controller")
     if quiet:
         return lines
-    ver = plan_data["verification"]  # every move's independent check at once
-    tor, vel = ver["peak_torque_fraction"], ver["peak_velocity_fraction"]
-    j_t, j_v = max(tor, key=tor.get), max(vel, key=vel.get)
+    from gen2pac.targets.program import limit_use
+    from gen2pac.types import peak_use
+
+    uses = limit_use(robot, plans)  # every move's independent check at once, as the program headers read it
+    tor, vel = peak_use(uses, "torque"), peak_use(uses, "velocity")
     est = ", estimated dynamics" if robot.is_estimated else ""
     cyc = plan_data["cycle"]
     inputs = cyc.get("input_wait_s", 0.0)
@@ -156,8 +158,8 @@ def summary_lines(robot, plans, plan_data: dict, method: str, out_path, quiet: b
             "physics model and the controller's command limits" if "margin" in lm else
             "physics model; no controller command limits known")
     lines.insert(0,
-        f"{robot.name}: {what} ({method}; {kept}{est}); peak torque {100 * tor[j_t]:.1f} % ({j_t}), "
-        f"peak velocity {100 * vel[j_v]:.1f} % ({j_v}); wrote {out_path}/ ({', '.join(ex)})"
+        f"{robot.name}: {what} ({method}; {kept}{est}); peak torque {100 * tor.torque:.1f} % ({tor.joint}), "
+        f"peak velocity {100 * vel.velocity:.1f} % ({vel.joint}); wrote {out_path}/ ({', '.join(ex)})"
     )
     lines.insert(1, "  limits: " + limits_line(plan_data))
     for name, e in ex.items():

@@ -18,6 +18,7 @@ from gen2pac.targets.denso.stream import (
 )
 from gen2pac.targets.denso.stream.ramps import check_stop_ramps, stream_range
 from gen2pac.targets.denso.stream.setpoints import check_command
+from gen2pac.types import peak_index
 
 
 def ramp_text(ramps: dict, names) -> str:
@@ -94,8 +95,7 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
     peaks = check_setpoints(job, sp)
     ramps = check_stop_ramps(job, sp)  # what a stop at any setpoint would send, checked like the trajectory
     names = job.robot.controller_names
-    jt = max(range(len(names)), key=lambda j: peaks["torque"][j])
-    jv = max(range(len(names)), key=lambda j: peaks["velocity"][j])
+    jt, jv = peak_index(peaks["torque"]), peak_index(peaks["velocity"])  # the rule of every summary
     (cv, jcv), (ca, jca) = cmd["speed"], cmd["acceleration"]
     planned = job.planned_s if job.planned_s is not None else job.duration
     sent = sp.count + stream.START_COPIES + stream.END_REPEATS

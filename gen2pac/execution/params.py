@@ -142,6 +142,27 @@ def estimate_params(robot: Robot) -> ControllerParams:
     return ControllerParams(acc, acc.copy(), DEFAULT_SETTLE_S, True, prov, "estimated by gen2pac (no [controller] table)")
 
 
+def torque_reach(robot: Robot) -> np.ndarray:
+    """Per joint, rad/s^2: the most acceleration the physics model lets the joint reach alone, its
+    torque limit (gravity helping) driving its own inertia ``M_jj(q)``; the largest over the middle
+    of the range and 64 poses spread over it (a fixed seed). Inertia the model leaves out (the
+    motors' rotors) only lowers the true figure, so a controller figure far above it is not one
+    the arm can follow (``gen2pac calibrate --fit`` refuses such a fit)."""
+    import pinocchio as pin
+
+    data = robot.model.createData()
+    rng = np.random.default_rng(0)
+    lo = np.where(np.isfinite(robot.lower), robot.lower, -math.pi)
+    hi = np.where(np.isfinite(robot.upper), robot.upper, math.pi)
+    poses = [0.5 * (lo + hi)] + [lo + (hi - lo) * rng.random(robot.dof) for _ in range(64)]
+    reach = np.zeros(robot.dof)
+    for q in poses:
+        m = pin.crba(robot.model, data, q)
+        g = pin.computeGeneralizedGravity(robot.model, data, q)
+        reach = np.maximum(reach, (robot.tau_max + np.abs(g)) / np.maximum(np.diag(m), 1e-9))
+    return reach
+
+
 def _check(table: dict, dof: int, where: str) -> dict[str, Any]:
     """The figures of a ``[controller]`` table (schema.CONTROLLER) in SI units, its provenance per
     key: ``provenance`` (one text for all, or a table), ``<key>_source`` for one key."""

@@ -64,6 +64,20 @@ def read_times(path: str | Path) -> list[dict]:
     return rows
 
 
+# A fit is refused when the model, at its best, still misses the measured times by more than this
+# (rms over the rows) or any row by more than ROW_MAX. With 1 % noise on every time the fit leaves
+# 0.3-2 % rms (tests/workflow/test_calibrate.py); a controller's own timer is good to about 1 ms, or
+# 0.1-0.3 % of the set's 0.3-2 s programs. Above 5 % rms the times are not the model's (a first run
+# timed, external speed below 100 %, another program), and figures fitted to them would be written
+# as measured; one row 10 % off is a wrong row, which pulls every figure it shares.
+RMS_MAX = 0.05
+ROW_MAX = 0.10
+# Plausible fitted accelerations: a joint reaches its top speed within RAMP_MAX_S (the published
+# ramps: 0.15-0.28 s, execution/params.estimate_params), and accelerates at most REACH_FACTOR
+# times what the physics model's torque limits allow it alone (execution/params.torque_reach;
+# the factor covers the model's estimated masses and torques).
+RAMP_MAX_S = 1.0
+REACH_FACTOR = 2.0
 BOUND_DECADES = 3.0  # a fitted acceleration (or factor) stays within 10**3 of its prior either way
 RANK_TOL = 1e-7  # singular values below this fraction of the largest: not determined
 
@@ -279,8 +293,56 @@ def fit(robot, target: str, measured: list[dict], start: ControllerParams, where
     res = residuals(sol.x)
     rows = [{"program": row["program"], "measured_s": row["measured_s"],
              "predicted_s": row["measured_s"] * (1.0 + r), "residual": float(r)} for (row, _t, _s), r in zip(timed, res)]
-    return FitResult(fitted, rows, float(np.sqrt(np.mean(res**2))), chains, tuple(kept),
-                     "per axis" if per_axis else "one factor")
+    out = FitResult(fitted, rows, float(np.sqrt(np.mean(res**2))), chains, tuple(kept),
+                    "per axis" if per_axis else "one factor")
+    check_residuals(out, where)
+    check_plausible(robot, fitted, moved, where)
+    return out
+
+
+def check_residuals(result: FitResult, where: str) -> None:
+    """Refuse a fit that misses the measured times by more than RMS_MAX rms or a row by more than
+    ROW_MAX (their comment says why), naming the worst rows."""
+    worst = sorted(result.rows, key=lambda r: -abs(r["residual"]))
+    if result.rms <= RMS_MAX and abs(worst[0]["residual"]) <= ROW_MAX:
+        return
+    shown = [r for r in worst if abs(r["residual"]) > ROW_MAX][:3] or worst[:3]
+    rows = "; ".join(f"{r['program']} measured {r['measured_s']:.4f} s, predicted {r['predicted_s']:.4f} s, "
+                     f"{100 * r['residual']:+.1f} %" for r in shown)
+    raise UserError(
+        f"{where}: the virtual controller fitted at its best misses the measured times by {100 * result.rms:.1f} % rms "
+        f"(worst {100 * abs(worst[0]['residual']):.1f} %); a fit is kept within {100 * RMS_MAX:g} % rms and "
+        f"{100 * ROW_MAX:g} % on every row (1 % timing noise leaves under 2 %); worst rows: {rows}; check them (each "
+        "the second of two runs in a row at external speed 100 %, the move back to the start included) or leave "
+        "them out; nothing written")
+
+
+def check_plausible(robot, params: ControllerParams, axes, where: str) -> None:
+    """Refuse fitted accelerations or decelerations of ``axes`` outside the plausible range:
+    the joint's top speed reached within RAMP_MAX_S, at most REACH_FACTOR times the physics
+    model's reach (their comment says why), naming each figure and its range."""
+    from gen2pac.execution.params import torque_reach
+
+    names = robot.controller_names
+    v_max = robot.physics_only().v_max
+    low = v_max / RAMP_MAX_S
+    high = REACH_FACTOR * torque_reach(robot)
+    bad = []
+    for j in axes:
+        for what, arr in (("acceleration", params.accel), ("deceleration", params.decel)):
+            a = float(arr[j])
+            if a < low[j]:
+                bad.append(f"{names[j]}'s {what} {math.degrees(a):.1f} deg/s^2 (it would take {v_max[j] / a:.2f} s "
+                           f"to reach its {math.degrees(v_max[j]):.0f} deg/s; plausible: at least "
+                           f"{math.degrees(low[j]):.0f}, within {RAMP_MAX_S:g} s)")
+            elif a > high[j]:
+                bad.append(f"{names[j]}'s {what} {math.degrees(a):.0f} deg/s^2 (more than {REACH_FACTOR:g} times the "
+                           f"{math.degrees(high[j] / REACH_FACTOR):.0f} deg/s^2 its torque limit gives it alone on "
+                           "the physics model)")
+    if bad:
+        raise UserError(f"{where}: the fit gives implausible figures: {'; '.join(bad)}; check the measured times of the "
+                        "programs that move these axes (each the second of two runs in a row at external speed 100 %); "
+                        "nothing written")
 
 
 def params_toml(result: FitResult, robot) -> bytes:

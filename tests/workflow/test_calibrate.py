@@ -385,3 +385,85 @@ def test_a_row_outside_the_set_needs_its_program_file(vs, tmp_path):
     r = CliRunner().invoke(main, ["calibrate", "--robot", "vs6556g", "--fit", str(p)])
     assert r.exit_code == 2 and "cannot be matched: one factor on every axis' acceleration ran to its limit" in r.stderr
     assert not (tmp_path / "controller.toml").exists()
+
+
+# ----------------------------------------------------------------------------- fits that do not describe the times
+def _j1_j2_rows(vs, scale=lambda row: 1.0):
+    return [dict(r, measured_s=r["measured_s"] * scale(r)) for r in measured_times(vs, "denso-rc7", truth(vs), 0.0)
+            if r["program"].startswith(("CAL_J1_", "CAL_J2_"))]
+
+
+def _times_csv(path, rows):
+    path.write_text("program,file,description,predicted_s,measured_s\n"
+                    + "".join(f"{r['program']},denso-rc7/{r['program']}.pac,,,{r['measured_s']:.5f}\n" for r in rows))
+
+
+def test_a_fit_that_misses_the_measured_times_is_refused_naming_the_worst_rows(vs, tmp_path):
+    """Issue 24 list item 3: a fit left 38.8 % rms and was written as measured (estimated =
+    false). Here 30 % noise on the J1 / J2 rows: the fit's best misses them by 27 % rms."""
+    rng = np.random.default_rng(5)
+    rows = _j1_j2_rows(vs, lambda _r: 1.0 + 0.3 * rng.standard_normal())
+    _times_csv(tmp_path / "times.csv", rows)
+    r = CliRunner().invoke(main, ["calibrate", "--robot", "vs6556g", "--fit", str(tmp_path / "times.csv")])
+    assert r.exit_code == 2, r.output
+    msg = r.stderr.strip()
+    assert len(msg.splitlines()) == 1 and msg.startswith(f"error: {tmp_path / 'times.csv'}: "), msg
+    assert "27.0 % rms" in msg and "within 5 % rms and 10 % on every row" in msg, msg
+    # the worst row, as measured and as the fitted model predicts it
+    assert "CAL_J2_5_100 measured 0.6450 s, predicted 0.2961 s, -54.1 %" in msg, msg
+    assert "nothing written" in msg and not (tmp_path / "controller.toml").exists()
+
+
+def test_one_row_far_off_is_refused_even_when_the_rms_is_small(vs):
+    from gen2pac.errors import UserError
+
+    rows = _j1_j2_rows(vs, lambda r: 1.3 if r["program"] == "CAL_J1_45_100" else 1.0)
+    with pytest.raises(UserError) as exc:
+        fit(vs, "denso-rc7", rows, load_params(vs), where="t.csv")
+    msg = str(exc.value)
+    assert "CAL_J1_45_100 measured" in msg and "worst rows" in msg, msg
+    rms = float(msg.split(" % rms")[0].rsplit(" ", 1)[1])
+    assert rms < 5.0, msg  # the rms alone would have passed
+
+
+def test_a_fit_to_implausible_accelerations_is_refused_naming_them(vs, tmp_path):
+    """Issue 24 list item 3 wrote J2 126.5 deg/s^2. Times of a controller whose J2 ramps at 150 /
+    120 deg/s^2 (1.6 s / 2 s to its 240 deg/s, no industrial arm's ramp): the model matches them
+    (one deceleration ratio for both: within 3 %), and the fit is refused for its figures, J2's named, J1's not."""
+    slow = truth(vs)
+    acc, dec = slow.accel.copy(), slow.decel.copy()
+    acc[1], dec[1] = np.radians(150.0), np.radians(120.0)
+    slow = replace(slow, accel=acc, decel=dec)
+    rows = [r for r in measured_times(vs, "denso-rc7", slow, 0.0) if r["program"].startswith(("CAL_J1_", "CAL_J2_"))]
+    _times_csv(tmp_path / "times.csv", rows)
+    r = CliRunner().invoke(main, ["calibrate", "--robot", "vs6556g", "--fit", str(tmp_path / "times.csv")])
+    assert r.exit_code == 2, r.output
+    msg = r.stderr.strip()
+    assert len(msg.splitlines()) == 1 and "implausible" in msg and "rms" not in msg, msg
+    import re
+
+    got = {m[0]: (float(m[1]), float(m[2])) for m in
+           re.findall(r"J2's (\w+) ([\d.]+) deg/s\^2 \(it would take ([\d.]+) s to reach its 240 deg/s", msg)}
+    assert set(got) == {"acceleration", "deceleration"}, msg  # one deceleration ratio for J1 and J2: not exact
+    assert got["acceleration"][0] == pytest.approx(150.0, rel=0.03) and got["acceleration"][1] > 1.5, msg
+    assert got["deceleration"][0] == pytest.approx(120.0, rel=0.03) and got["deceleration"][1] > 1.9, msg
+    assert "at least 240, within 1 s" in msg and "J1's" not in msg, msg
+    assert not (tmp_path / "controller.toml").exists()
+
+
+def test_an_acceleration_beyond_the_physics_models_reach_is_named(vs):
+    from gen2pac.errors import UserError
+    from gen2pac.execution.params import torque_reach
+    from gen2pac.workflow.fit import REACH_FACTOR, check_plausible
+
+    reach = torque_reach(vs)
+    assert np.all(reach > load_params(vs).accel)  # the shipped figures are within it
+    start = load_params(vs)
+    acc = start.accel.copy()
+    acc[0] = 1.1 * REACH_FACTOR * reach[0]
+    with pytest.raises(UserError) as exc:
+        check_plausible(vs, replace(start, accel=acc), range(vs.dof), "t.csv")
+    msg = str(exc.value)
+    assert "J1's acceleration" in msg and f"{np.degrees(reach[0]):.0f} deg/s^2 its torque limit" in msg, msg
+    assert "J1's deceleration" not in msg and "J2" not in msg
+    check_plausible(vs, start, range(vs.dof), "t.csv")  # the robot's own figures pass

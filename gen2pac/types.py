@@ -491,6 +491,8 @@ class Program:
         provenance: version, method, seed, estimated items, sample periods.
         table: what the J-table holds: "nodes" (every planned node), "forced" (the ``--points``
             points) or "waypoints" (the legs' start, via and goal points: the nodes did not fit).
+        table_note: with "waypoints", why, in words ("the 91 planned nodes do not fit J10..J99",
+            the controller's last J variable); "" otherwise.
     """
 
     name: str
@@ -506,6 +508,15 @@ class Program:
     limit_use: tuple[LimitUse, ...]
     provenance: Provenance
     table: str = "nodes"
+    table_note: str = ""
+
+    @property
+    def points_text(self) -> str:
+        """What the J-table holds, in words: "the 21 planned points" or, with "waypoints", "the 5
+        waypoints only: " and :attr:`table_note`."""
+        if self.table == "waypoints":
+            return f"the {len(self.points)} waypoints only: {self.table_note}"
+        return f"the {len(self.points)} planned points"
 
     @property
     def duration_s(self) -> float:

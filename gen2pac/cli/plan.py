@@ -180,6 +180,12 @@ def summary_lines(robot, plans, plan_data: dict, method: str, out_path, quiet: b
             lines.insert(1 + len([x for x in lines[1:] if not x.startswith("warning:")]),
                          f"  {name}: {prog} (the plan as the thesis wrote it: every planned node with @P) predicted "
                          f"{pe['predicted_s']:.3f} s; time both in ArmPlayerPlus (README.txt)")
+        for prog, why in e.get("not_written", {}).items():
+            lines.insert(1 + len([x for x in lines[1:] if not x.startswith("warning:")]),
+                         f"  {name}: no {prog}: {why}")
+    note = plan_data.get("program", {}).get("j_table_note")
+    if note:
+        lines.insert(2, f"  J-table: {note}; trajectory.csv holds the whole planned path")
     return lines
 
 

@@ -96,7 +96,9 @@ JOB_SCHEMA = Table((
         Key("degrees_csv", Bool(), doc="also write trajectory_deg.csv"),
         Key("report", Bool(), doc="write report.html (default true)"),
         Key("path_program", Bool(), doc="DENSO targets: also write NAME_PATH, the plan as the thesis wrote it "
-                                        "(every planned node with @P; default true; as --no-path-program)"),
+                                        "(every planned node with @P; default true; as --no-path-program; not "
+                                        "written when the J-table holds the waypoints only or it would equal the "
+                                        "chosen program)"),
     )), doc="How the programs are written."),
 ))
 

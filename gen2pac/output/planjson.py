@@ -23,7 +23,8 @@ def execution_dict(program: Program, choices: dict[str, tuple]) -> dict:
     the fastest of those its virtual controller chose, ``programs`` every program written, each with
     its ``role`` ("chosen", or "thesis_form": the plan in the thesis's form, written to be measured) and,
     where the family times it, ``repeat_run_predicted_s`` (a run right after another run, the move
-    back to the start included: what times.csv asks the user to measure)."""
+    back to the start included: what times.csv asks the user to measure); ``not_written``, where a
+    program of the family was left out, its name and why."""
     out = {}
     for name, progs in choices.items():
         if not progs:
@@ -57,6 +58,9 @@ def execution_dict(program: Program, choices: dict[str, tuple]) -> dict:
         top = ("legs", "motions", "assumptions", "role", "repeat_run_predicted_s")
         out[name] = {**{k: v for k, v in entries[best].items() if k not in top},
                      "program": best, "programs": entries}
+        not_written = {n: why for pc in progs for n, why in pc.not_written}
+        if not_written:
+            out[name]["not_written"] = not_written
     return out
 
 
@@ -151,6 +155,7 @@ def plan_dict(job: Job, plans: Sequence[Plan], program: Program, targets: list, 
         "program": {
             "name": program.name,
             "j_table": program.table,
+            **({"j_table_note": program.points_text} if program.table_note else {}),
             "points": [{"J": p.number, "deg": [round(x, 6) for x in p.deg], "time_s": round(p.time_s, 6)}
                        for p in program.points],
             "segments": [

@@ -161,11 +161,16 @@ def report_html(job, plans, plan: dict, cycle) -> bytes:
                 rows.append([f"predicted on {t} ({name})", f"{pe['predicted_s']:.3f}",
                              "the plan as the thesis wrote it (every planned node with @P), to time beside "
                              f"{e['program']}"])
+        for name, why in e.get("not_written", {}).items():
+            rows.append([f"{t}: no {name}", "-", why])
     for t, e in ex.items():
         if not e.get("programs"):
             rows.append([f"{t}", f"{e['predicted_s']:.3f}", "the planned trajectory, for a controller that follows "
                                                              "it sample by sample"])
     parts.append(_table(["", "s", ""], rows))
+    if plan["program"].get("j_table_note"):
+        parts.append(f"<p class=\"note\">The programs' point table (DENSO J-table) holds "
+                     f"{_esc(plan['program']['j_table_note'])}; trajectory.csv holds the whole planned path.</p>")
     bars = []
     head = ["move", "from", "to", "via", "payload kg", "planned motion s", "actions s"] + [f"{t} s" for t in targets]
     trows = []

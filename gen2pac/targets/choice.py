@@ -117,6 +117,8 @@ class ProgramChoice:
         role: "chosen" (the virtual controller's pick among the candidates) or "thesis_form" (the plan
             written in the thesis's form, every planned node a pass point, for measuring the
             pass-motion model; never the target's fastest program by choice).
+        not_written: programs of the family left out and why, ``(name, reason)`` (DENSO: the path
+            program, when the J-table holds the waypoints only or it would equal this program).
     """
 
     name: str
@@ -128,6 +130,7 @@ class ProgramChoice:
     notes: tuple[tuple[int, str], ...] = ()  # (statement index, comment to write before it)
     role: str = "chosen"
     repeat_s: float | None = None  # a run right after another run of it (second_run_s), if the family times it
+    not_written: tuple[tuple[str, str], ...] = ()
 
     @property
     def points(self) -> int:

@@ -17,7 +17,10 @@ The path program (``<name>_PATH``, unless ``--no-path-program``): the plan in th
 the same start, then per leg every planned node of the J-table with ``@P`` at ``S=100`` and ``@E``
 at the leg's goal, the actions in place. It is not chosen: it is written so that its measured time
 beside the chosen program's tests the virtual controller's pass-motion model (README.txt,
-times.csv, ``gen2pac calibrate --fit``).
+times.csv, ``gen2pac calibrate --fit``). It is not written (``ProgramChoice.not_written`` says
+why, and so do README.txt, the summary, plan.json and the report) when the J-table holds the
+waypoints only (the planned nodes did not fit: the thesis's form through the waypoints is the
+naive program) or when it would be the chosen program itself.
 """
 
 from __future__ import annotations
@@ -121,7 +124,16 @@ def choose(program, options: EmitOptions) -> tuple[ProgramChoice, ...]:
     chosen = replace(chosen, repeat_s=repeat_run_s(chosen, robot, params))
     if not options.path_program:
         return (chosen,)
-    return chosen, path_choice(program, options, table, legs, naive)
+    name = path_name(program.name)
+    if program.table == "waypoints":
+        return (replace(chosen, not_written=((name, f"the J-table holds {program.points_text}; the thesis's form "
+                                                    "through the start, via and goal points alone would be the "
+                                                    "naive program, not the plan"),)),)
+    path = path_choice(program, options, table, legs, naive)
+    if path.source.statements == chosen.source.statements:
+        return (replace(chosen, not_written=((name, f"it would be identical to {chosen.name}, the program gen2pac "
+                                                    "chose"),)),)
+    return chosen, path
 
 
 PATH_REASON = "the plan in the thesis's form: every planned node with @P at S=100, @E at the goal"
@@ -201,8 +213,9 @@ def context_extra(target: Target, program, ctx: dict, choices: tuple[ProgramChoi
               "description": f"the program gen2pac chose ({chosen.points} motion{'s' if chosen.points != 1 else ''} "
                              "after the start)",
               "predicted": f"{chosen.repeat_s:.4f}"}]
+    left_out = dict(chosen.not_written).get(path_name(program.name))
     out = {"body": _body(chosen), "x": execution_context(chosen, program.duration_s), "path_program": path is not None,
-           "times": times}
+           "times": times, "path_left_out": left_out or ""}
     if path is not None:
         times.append({"program": path.name, "file": path.name + suffix,
                       "description": f"the plan in the thesis's form: {path.points} planned nodes with @P at S=100 "

@@ -176,3 +176,108 @@ def test_job_file_and_command_line_switch_it_off(tmp_path):
     job, _ = job_from_options(opts, set())
     assert job.path_program is False
     assert job_from_options({**opts, "no_path_program": False}, set())[0].path_program is True
+
+
+# ----------------------------------------------------------------------------- a cell whose nodes do not fit J10..J99
+CELL_TOML = """robot = "vs6556g"
+name = "MANY"
+seed = 1
+start = "a"
+targets = ["denso-rc7", "denso-rc8", "kuka-krc4"]
+
+[points]
+a = { joints_deg = [0, 0, 90, 0, 90, 0] }
+b = { joints_deg = [60, 20, 80, 0, 60, 0] }
+c = { joints_deg = [-40, 10, 100, 0, 80, 30] }
+d = { joints_deg = [20, 30, 70, 0, 70, 0] }
+
+[[moves]]
+to = "b"
+via = ["d"]
+
+[[moves]]
+to = "c"
+
+[[moves]]
+to = "a"
+
+[planner]
+intervals = 30
+"""
+
+
+@pytest.fixture(scope="module")
+def overflow(tmp_path_factory):
+    """3 moves, 30 intervals a segment (the via point makes two of the first): 121 J-table rows from
+    J10, past J99; the waypoints (a, d, b, c, a) fit."""
+    from gen2pac.cli.plan import summary_lines
+    from gen2pac.job.file import load_job
+    from gen2pac.workflow.plan import plan_job, render
+
+    path = tmp_path_factory.mktemp("overflow") / "cell.toml"
+    path.write_text(CELL_TOML)
+    job, _warnings = load_job(path)
+    plans = plan_job(job, jobs=None)
+    files, plan = render(job, plans)
+    lines = summary_lines(job.robot, plans, plan, job.method, "out", quiet=False)
+    return job, plans, files, plan, lines
+
+
+def _flat(text: str) -> str:
+    """The text as one line of words, comment marks at line starts dropped (PAC ', KRL ;)."""
+    return " ".join(" ".join(ln.strip().lstrip("';").strip() for ln in text.splitlines()).split())
+
+
+NOTE = "the 5 waypoints only: the 121 planned nodes do not fit J10..J99"
+
+
+@pytest.mark.slow
+def test_a_cell_whose_nodes_do_not_fit_says_the_j_table_holds_the_waypoints_only(overflow):
+    """Issue 24 list item 2: the J-table kept the waypoints, and every file still said "every
+    planned node with @P", and MANY_PATH was MANY itself."""
+    _job, _plans, files, plan, lines = overflow
+    assert plan["program"]["j_table"] == "waypoints" and len(plan["program"]["points"]) == 5
+    assert plan["program"]["j_table_note"] == NOTE
+    for target, ext in (("denso-rc7", ".pac"), ("denso-rc8", ".pcs")):
+        assert f"{target}/MANY_PATH{ext}" not in files  # it would be the naive program, not the plan
+        names = [r["program"] for r in csv.DictReader(io.StringIO(files[f"{target}/times.csv"].decode()))]
+        assert names == ["MANY"]
+        readme = _flat(files[f"{target}/README.txt"].decode())
+        assert "every planned node" not in readme and "Every planned point is in the J-table" not in readme
+        assert f"no MANY_PATH{ext} the J-table holds {NOTE}; the thesis's form through the start, via and goal " \
+               "points alone would be the naive program, not the plan" in readme, readme
+        assert f"The J-table holds {NOTE}; trajectory.csv holds the whole planned path" in readme
+        main = _flat(files[f"{target}/MANY{ext}"].decode("ascii"))
+        assert f"The J-table holds {NOTE}; this program moves to" in main, main
+        e = plan["execution"][target]
+        assert set(e["programs"]) == {"MANY"} and "waypoints only" in e["not_written"]["MANY_PATH"]
+    assert f"The .dat holds {NOTE};" in _flat(files["kuka-krc4/MANY.src"].decode("ascii"))
+    assert "Waypoints of MANY" in files["denso-rc7/MANY_JT.pac"].decode("ascii")
+    text = "\n".join(lines)
+    assert "every planned node" not in text, text
+    assert f"  J-table: {NOTE}; trajectory.csv holds the whole planned path" in lines, text
+    assert sum(ln.startswith(f"  {t}: no MANY_PATH: the J-table holds {NOTE}") for ln in lines
+               for t in ("denso-rc7", "denso-rc8")) == 2, text
+    report = files["report.html"].decode()
+    assert "every planned node" not in report and f"holds {NOTE}" in report and "no MANY_PATH" in report
+
+
+@pytest.mark.slow
+def test_a_path_program_identical_to_the_chosen_one_is_not_written(overflow, monkeypatch):
+    """With every node in the J-table (no J99 limit), a path program equal to the chosen program
+    (here made so: the path candidate is the naive one, which each leg chose) is left out, saying so."""
+    from gen2pac.targets.choice import EmitOptions, naive_candidate
+    from gen2pac.targets.denso import emit
+    from gen2pac.targets.program import build_program
+
+    job, plans, _files, _plan, _lines = overflow
+    program = build_program(job, plans)  # no controller limit: every node
+    assert program.table == "nodes" and len(program.points) == 121
+    options = EmitOptions(job.robot.physics_only(), load_params(job.robot), job.path_tolerance_deg)
+    chosen, path = emit.choose(program, options)
+    assert path.role == "thesis_form" and path.source.statements != chosen.source.statements
+    assert all(c.candidate.naive for c in chosen.legs)  # the premise: each leg's pick is its naive program
+    monkeypatch.setattr(emit, "path_candidate", lambda leg: replace(naive_candidate(leg), naive=False))
+    (only,) = emit.choose(program, options)
+    assert only.role == "chosen" and only.source.statements == chosen.source.statements
+    assert only.not_written == (("MANY_PATH", "it would be identical to MANY, the program gen2pac chose"),)

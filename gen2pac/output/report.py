@@ -5,7 +5,9 @@ predicted to do (no external files: the plots are inline SVG drawn here, no scri
 - per move: the joint angles (controller degrees) with their ranges, and the joint speeds and
   torques as fractions of their limits (1 = at the limit), from the written trajectory;
 - the GA history of the thesis's planner when the job ran it (the thesis's Figs. 18-21: motion
-  time, total joint travel, Cartesian path length and excess torque per generation).
+  time, total joint travel, Cartesian path length and excess torque per generation), with what
+  the motion time is (the fittest individual's t_F, before re-timing, without the penalty) beside
+  the planned time (:func:`ga_caption`).
 
 The same plan gives the same bytes (no dates, no random ids).
 """
@@ -134,6 +136,47 @@ th{background:#f4f4f4}td:first-child,th:first-child{text-align:left}.note{color:
 svg{display:block;margin:.3em 0}"""
 
 
+def point_label(name: str | None, deg: Sequence[float]) -> str:
+    """A point as the report names it: its name, else its joint values (controller degrees) for
+    a command-line move, whose points have none."""
+    return name if name else "(" + ", ".join(_fmt(round(float(x), 3)) for x in deg) + ") deg"
+
+
+def _ends(mv: dict) -> tuple[str, str, str]:
+    """A move's start, goal and via points, named or as joint values."""
+    vias = mv["via"] if mv["via"] else [point_label(None, d) for d in mv.get("via_deg", [])]
+    return point_label(mv["from"], mv["start_deg"]), point_label(mv["to"], mv["goal_deg"]), ", ".join(vias)
+
+
+def _by_segment(history: list) -> list[list[dict]]:
+    """The GA history per segment of the move (the thesis's GA runs once a segment between via
+    points; one segment without vias)."""
+    segs = sorted({h.get("segment", 0) for h in history})
+    return [[h for h in history if h.get("segment", 0) == s] for s in segs]
+
+
+def ga_caption(method: str, history: list, planned_s: float) -> str:
+    """What the GA history plots show, and why their motion time is not the planned one."""
+    runs = _by_segment(history)
+    t_last, pen_last = sum(r[-1]["t_f_s"] for r in runs), sum(r[-1]["penalty"] for r in runs)
+    one = len(runs) == 1
+    each = "" if one else f" (summed over its {len(runs)} segments, one GA run each)"
+    if method == "thesis":
+        who = "the thesis's GA, whose path gen2pac then re-times"
+        after = "its best path re-timed (TOPP-RA) under the torque, speed and acceleration limits"
+    else:
+        who = ("the short thesis-GA run (a quarter of the generations, on the coarsest grid) that gives the NLP "
+               "planner one of its starting paths")
+        after = "the NLP's optimum (from the best of its starts) re-timed (TOPP-RA) under the limits"
+    return (f"Per generation, the fittest individual of {who}: fitness 1 / (t_F + penalty) (the thesis's (4.41)). "
+            "t_F is its motion time on the GA's own time grid, before any re-timing, the penalty not included; "
+            "individuals that break a limit (penalty and excess torque above 0) can have a shorter t_F than any "
+            "move that keeps the limits, so the curve may rise as the penalty is driven out. The last generation: "
+            f"t_F {t_last:.3f} s, penalty {pen_last:.3g}{each}. The planned {planned_s:.3f} s"
+            f"{' (dashed line)' if one else ''} is {after}, not this curve's end"
+            + ("." if one else " (the whole move; the curves are per segment)."))
+
+
 def report_html(job, plans, plan: dict, cycle) -> bytes:
     """The page (module docstring) from the job, its plans, plan.json's content and the cycle."""
     r = job.robot
@@ -176,14 +219,15 @@ def report_html(job, plans, plan: dict, cycle) -> bytes:
     trows = []
     for k, (p, mv) in enumerate(zip(plans, plan["moves"])):
         acts = mv["actions_s"]
-        label = f"{k + 1}: {mv['from'] or ''} -> {mv['to'] or ''}"
+        start, goal, vias = _ends(mv)
+        label = f"{k + 1}: {mv['from'] or 'start'} -> {mv['to'] or 'goal'}"
         bars.append((label, mv["duration_s"], acts))
         pred = []
         for t in targets:
             prog = ex[t]["programs"][ex[t]["program"]]
             leg = next(lg for lg in prog["legs"] if lg["leg"] == k)
             pred.append(f"{leg['predicted_s']:.3f}")
-        trows.append([k + 1, mv["from"] or "", mv["to"] or "", ", ".join(mv["via"]), f"{mv['payload']['mass_kg']:g}",
+        trows.append([k + 1, start, goal, vias, f"{mv['payload']['mass_kg']:g}",
                       f"{mv['duration_s']:.3f}", f"{acts:.3f}", *pred])
     parts.append(bar_chart(bars, "planned cycle per move"))
     parts.append("<p class=\"small\">Predicted per move: the move's program alone, from rest at its start (the "
@@ -196,8 +240,9 @@ def report_html(job, plans, plan: dict, cycle) -> bytes:
         tr = p.trajectory
         t = tr.t
         qdeg = r.to_controller_deg(tr.q)
-        parts.append(f"<h2>Move {k + 1}: {_esc(mv['from'] or '')} &rarr; {_esc(mv['to'] or '')}"
-                     + (f" via {_esc(', '.join(mv['via']))}" if mv["via"] else "") + "</h2>")
+        start, goal, vias = _ends(mv)
+        parts.append(f"<h2>Move {k + 1}: {_esc(start)} &rarr; {_esc(goal)}" + (f" via {_esc(vias)}" if vias else "")
+                     + "</h2>")
         v = mv["verification"]
         parts.append(f"<p class=\"small\">planned {tr.duration:.3f} s; payload {mv['payload']['mass_kg']:g} kg; "
                      f"independent check {'passed' if v['passed'] else 'FAILED'} "
@@ -215,14 +260,22 @@ def report_html(job, plans, plan: dict, cycle) -> bytes:
                                "tau / tau_max", [(1.0, "limit"), (-1.0, "limit")], (-1.1, 1.1)))
         hist = mv.get("history") or []
         if hist:
-            g = np.array([h["generation"] for h in hist], dtype=float)
+            runs = _by_segment(hist)
+            g = np.array([h["generation"] for h in runs[0]], dtype=float)
+            if len({len(r) for r in runs}) != 1:  # segments of unequal length: one after the other
+                runs, g = [hist], np.arange(1.0, len(hist) + 1.0)
             what = "the thesis's GA" if job.method == "thesis" else "the short thesis-GA run that starts the planner"
             parts.append(f"<h3>GA history ({_esc(what)}; the thesis's Figs. 18-21)</h3>")
-            for key, lab, unit in (("t_f_s", "motion time t_F (Fig. 18)", "s"),
+            parts.append(f"<p class=\"small\">{_esc(ga_caption(job.method, hist, tr.duration))}</p>")
+            for key, lab, unit in (("t_f_s", "GA motion time t_F of the fittest, before re-timing (Fig. 18)", "s"),
                                    ("joint_travel_rad", "total joint travel (Fig. 19)", "rad"),
                                    ("cartesian_path_m", "Cartesian path length (Fig. 20)", "m"),
                                    ("excess_torque_Nms", "excess torque (Fig. 21)", "N m s")):
-                parts.append(_ga_plot(g, np.array([h[key] for h in hist], dtype=float), lab, unit))
+                planned = [(tr.duration, f"planned {tr.duration:.3f} s")] if key == "t_f_s" and len(runs) == 1 else []
+                ys = [np.array([h[key] for h in r], dtype=float) for r in runs]
+                labels = [lab] if len(runs) == 1 else [f"{lab}: segment 1"] + [f"segment {s + 1}" for s in
+                                                                                 range(1, len(runs))]
+                parts.append(_ga_plot(g, ys, labels, lab, unit, planned))
     parts.append("<p class=\"small\">Planned: gen2pac's physics model (torque, speed and acceleration limits, "
                  "verified by an independent resampled check). Predicted: gen2pac's virtual controllers, whose "
                  "parameters are listed in plan.json; see each target's README.txt for the assumptions.</p>")
@@ -248,6 +301,7 @@ def range_lines(names: Sequence[str], lo: np.ndarray, hi: np.ndarray, y0: float,
     return out
 
 
-def _ga_plot(g: np.ndarray, y: np.ndarray, label: str, unit: str) -> str:
-    svg = line_plot(g, [y], [label], label, unit)
+def _ga_plot(g: np.ndarray, ys: Sequence[np.ndarray], labels: Sequence[str], title: str, unit: str,
+             hlines: Sequence[tuple] = ()) -> str:
+    svg = line_plot(g, ys, labels, title, unit, hlines)
     return svg.replace("time, s</text>", "generation</text>")

@@ -492,7 +492,8 @@ class Program:
         table: what the J-table holds: "nodes" (every planned node), "forced" (the ``--points``
             points) or "waypoints" (the legs' start, via and goal points: the nodes did not fit).
         table_note: with "waypoints", why, in words ("the 91 planned nodes do not fit J10..J99",
-            the controller's last J variable); "" otherwise.
+            the controller's last J variable); "" otherwise. table_advice: with "waypoints", how every
+            node would fit ("with 22 intervals a segment or fewer ..."), if fewer intervals can.
     """
 
     name: str
@@ -509,6 +510,7 @@ class Program:
     provenance: Provenance
     table: str = "nodes"
     table_note: str = ""
+    table_advice: str = ""
 
     @property
     def points_text(self) -> str:

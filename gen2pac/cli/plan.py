@@ -183,9 +183,10 @@ def summary_lines(robot, plans, plan_data: dict, method: str, out_path, quiet: b
         for prog, why in e.get("not_written", {}).items():
             lines.insert(1 + len([x for x in lines[1:] if not x.startswith("warning:")]),
                          f"  {name}: no {prog}: {why}")
-    note = plan_data.get("program", {}).get("j_table_note")
-    if note:
-        lines.insert(2, f"  J-table: {note}; trajectory.csv holds the whole planned path")
+    table = plan_data.get("program", {})
+    if table.get("j_table_note"):
+        advice = f"; {table['j_table_advice']}" if table.get("j_table_advice") else ""
+        lines.insert(2, f"  J-table: {table['j_table_note']}; trajectory.csv holds the whole planned path{advice}")
     return lines
 
 

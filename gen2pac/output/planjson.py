@@ -156,6 +156,7 @@ def plan_dict(job: Job, plans: Sequence[Plan], program: Program, targets: list, 
             "name": program.name,
             "j_table": program.table,
             **({"j_table_note": program.points_text} if program.table_note else {}),
+            **({"j_table_advice": program.table_advice} if program.table_advice else {}),
             "points": [{"J": p.number, "deg": [round(x, 6) for x in p.deg], "time_s": round(p.time_s, 6)}
                        for p in program.points],
             "segments": [

@@ -213,7 +213,9 @@ def report_html(job, plans, plan: dict, cycle) -> bytes:
     parts.append(_table(["", "s", ""], rows))
     if plan["program"].get("j_table_note"):
         parts.append(f"<p class=\"note\">The programs' point table (DENSO J-table) holds "
-                     f"{_esc(plan['program']['j_table_note'])}; trajectory.csv holds the whole planned path.</p>")
+                     f"{_esc(plan['program']['j_table_note'])}; trajectory.csv holds the whole planned path"
+                     + (f"; {_esc(plan['program']['j_table_advice'])}" if plan["program"].get("j_table_advice") else "")
+                     + ".</p>")
     bars = []
     head = ["move", "from", "to", "via", "payload kg", "planned motion s", "actions s"] + [f"{t} s" for t in targets]
     trows = []

@@ -252,6 +252,7 @@ def context(target: Target, program: "Program", choices: tuple = ()) -> dict:
         "points_text": safe_text(program.points_text),
         "waypoints_only": program.table == "waypoints",
         "table_note": safe_text(program.table_note),
+        "table_advice": safe_text(program.table_advice),
         "first_num": pts[0]["num"],
         "last_num": pts[-1]["num"],
         "version": prov.version,

@@ -135,10 +135,15 @@ def build_program(job: Job, plans: Sequence[Plan], max_number: int | None = None
     table = "forced" if job.points is not None else "nodes"
     rows = table_size(job.points, [len(p.trajectory.node_q) for p in plans])
     waypoint_rows = table_size(None, [len(p.nodes.via_index) + 2 for p in plans])
-    note = ""
+    note = advice = ""
     if (table == "nodes" and len(plans) > 1 and max_number is not None and start_number + rows - 1 > max_number
             and start_number + waypoint_rows - 1 <= max_number):
         note = f"the {rows} planned nodes do not fit J{start_number}..J{max_number}"
+        segments = waypoint_rows - 1  # every segment between waypoints has the same intervals
+        fit = (max_number - start_number) // segments
+        if (rows - 1) % segments == 0 and fit >= 3:
+            advice = (f"with {fit} intervals a segment or fewer (--intervals, job files: [planner] intervals) every "
+                      "planned node would fit")
         table, rows = "waypoints", waypoint_rows
     check_numbering(job.points, start_number, rows, max_number)
     points: list[Point] = []
@@ -175,6 +180,7 @@ def build_program(job: Job, plans: Sequence[Plan], max_number: int | None = None
         approach_speed_pct=APPROACH_SPEED_PCT,
         table=table,
         table_note=note,
+        table_advice=advice,
         start_number=start_number,
         limit_use=limit_use(robot, plans),
         provenance=Provenance(

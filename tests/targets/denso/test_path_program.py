@@ -238,15 +238,19 @@ def test_a_cell_whose_nodes_do_not_fit_says_the_j_table_holds_the_waypoints_only
     _job, _plans, files, plan, lines = overflow
     assert plan["program"]["j_table"] == "waypoints" and len(plan["program"]["points"]) == 5
     assert plan["program"]["j_table_note"] == NOTE
+    advice = ("with 22 intervals a segment or fewer (--intervals, job files: [planner] intervals) every planned node "
+              "would fit")
+    assert plan["program"]["j_table_advice"] == advice  # 4 segments of 22 intervals: 89 rows, J10..J98
     for target, ext in (("denso-rc7", ".pac"), ("denso-rc8", ".pcs")):
         assert f"{target}/MANY_PATH{ext}" not in files  # it would be the naive program, not the plan
         names = [r["program"] for r in csv.DictReader(io.StringIO(files[f"{target}/times.csv"].decode()))]
         assert names == ["MANY"]
         readme = _flat(files[f"{target}/README.txt"].decode())
-        assert "every planned node" not in readme and "Every planned point is in the J-table" not in readme
+        for claim in ("every planned node with @P", "every planned node of the J-table", "Every planned point is in"):
+            assert claim not in readme, claim
         assert f"no MANY_PATH{ext} the J-table holds {NOTE}; the thesis's form through the start, via and goal " \
                "points alone would be the naive program, not the plan" in readme, readme
-        assert f"The J-table holds {NOTE}; trajectory.csv holds the whole planned path" in readme
+        assert f"The J-table holds {NOTE}; trajectory.csv holds the whole planned path; {advice}." in readme
         main = _flat(files[f"{target}/MANY{ext}"].decode("ascii"))
         assert f"The J-table holds {NOTE}; this program moves to" in main, main
         e = plan["execution"][target]
@@ -254,12 +258,13 @@ def test_a_cell_whose_nodes_do_not_fit_says_the_j_table_holds_the_waypoints_only
     assert f"The .dat holds {NOTE};" in _flat(files["kuka-krc4/MANY.src"].decode("ascii"))
     assert "Waypoints of MANY" in files["denso-rc7/MANY_JT.pac"].decode("ascii")
     text = "\n".join(lines)
-    assert "every planned node" not in text, text
-    assert f"  J-table: {NOTE}; trajectory.csv holds the whole planned path" in lines, text
+    assert "every planned node with @P" not in text, text
+    assert f"  J-table: {NOTE}; trajectory.csv holds the whole planned path; {advice}" in lines, text
     assert sum(ln.startswith(f"  {t}: no MANY_PATH: the J-table holds {NOTE}") for ln in lines
                for t in ("denso-rc7", "denso-rc8")) == 2, text
     report = files["report.html"].decode()
-    assert "every planned node" not in report and f"holds {NOTE}" in report and "no MANY_PATH" in report
+    assert "every planned node with @P" not in report and f"holds {NOTE}" in report and "no MANY_PATH" in report
+    assert advice in report
 
 
 @pytest.mark.slow

@@ -16,7 +16,8 @@ from gen2pac.cli.common import handle_errors
               "denso-rc7, denso-rc8, kuka-krc4 or abb-irc5.")
 @click.option("--out", "out", type=click.Path(), metavar="DIR", help="Write the calibration set into DIR.")
 @click.option("--fit", "fit_csv", type=click.Path(dir_okay=False), metavar="TIMES_CSV",
-              help="Fit the controller parameters to the measured times in TIMES_CSV (the set's times.csv).")
+              help="Fit the controller parameters to the measured times in TIMES_CSV (the set's times.csv); "
+                   "refused, nothing written, above 5 % rms residual, a row above 10 % or an implausible figure.")
 @click.option("--params-out", "params_out", type=click.Path(dir_okay=False), metavar="FILE",
               help="With --fit: where to write the fitted parameters (default: controller.toml beside TIMES_CSV).")
 @click.option("--controller-params", "controller_params", type=click.Path(dir_okay=False), metavar="FILE",

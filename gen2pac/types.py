@@ -396,6 +396,14 @@ class Segment:
     time_s: float
 
 
+def peak_index(fractions) -> int:
+    """The joint (index) that a summary or a program header names as the peak use of a limit:
+    the highest use as printed (``97.3 %``, 0.1 % steps), the lowest joint number on ties, so
+    every place names the same joint when two are printed at the same percentage."""
+    shown = [round(100.0 * float(x), 1) for x in fractions]
+    return shown.index(max(shown))
+
+
 @dataclass(frozen=True)
 class LimitUse:
     """Peak use of one joint's limits along the verified trajectory, fractions (1.0 = at the limit).
@@ -408,6 +416,12 @@ class LimitUse:
     torque: float
     velocity: float
     acceleration: float | None
+
+
+def peak_use(uses, kind: str) -> LimitUse:
+    """Of the joints' ``uses`` (LimitUse), the one :func:`peak_index` names for ``kind``
+    ("torque", "velocity" or "acceleration")."""
+    return uses[peak_index([getattr(u, kind) for u in uses])]
 
 
 @dataclass(frozen=True)
@@ -477,6 +491,9 @@ class Program:
         provenance: version, method, seed, estimated items, sample periods.
         table: what the J-table holds: "nodes" (every planned node), "forced" (the ``--points``
             points) or "waypoints" (the legs' start, via and goal points: the nodes did not fit).
+        table_note: with "waypoints", why, in words ("the 91 planned nodes do not fit J10..J99",
+            the controller's last J variable); "" otherwise. table_advice: with "waypoints", how every
+            node would fit ("with 22 intervals a segment or fewer ..."), if fewer intervals can.
     """
 
     name: str
@@ -492,6 +509,16 @@ class Program:
     limit_use: tuple[LimitUse, ...]
     provenance: Provenance
     table: str = "nodes"
+    table_note: str = ""
+    table_advice: str = ""
+
+    @property
+    def points_text(self) -> str:
+        """What the J-table holds, in words: "the 21 planned points" or, with "waypoints", "the 5
+        waypoints only: " and :attr:`table_note`."""
+        if self.table == "waypoints":
+            return f"the {len(self.points)} waypoints only: {self.table_note}"
+        return f"the {len(self.points)} planned points"
 
     @property
     def duration_s(self) -> float:
@@ -504,5 +531,6 @@ class Program:
         return tuple(s for leg in self.legs for s in leg.segments)
 
     def peak(self, kind: str) -> LimitUse:
-        """The joint with the highest use of ``kind`` ("torque" or "velocity"); the first on ties."""
-        return max(self.limit_use, key=lambda u: getattr(u, kind))
+        """The joint with the highest use of ``kind`` ("torque" or "velocity") as printed; the
+        lowest joint number on ties (:func:`peak_index`)."""
+        return peak_use(self.limit_use, kind)

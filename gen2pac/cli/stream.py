@@ -18,6 +18,7 @@ from gen2pac.targets.denso.stream import (
 )
 from gen2pac.targets.denso.stream.ramps import check_stop_ramps, stream_range
 from gen2pac.targets.denso.stream.setpoints import check_command
+from gen2pac.types import peak_index
 
 
 def ramp_text(ramps: dict, names) -> str:
@@ -129,8 +130,7 @@ def stream_command(folder, host, port, udp, speed, move_to_start, yes, timeout_m
     io = [w for w in formats.words(formats.send)]
     io_note = (f"; slvSendFormat {formats.send} / slvRecvFormat {formats.recv}" + (
         f" (each setpoint writes the {' and '.join(io)} outputs as 0, as DENSO's driver does)" if io else ""))
-    jt = max(range(len(names)), key=lambda j: peaks["torque"][j])
-    jv = max(range(len(names)), key=lambda j: peaks["velocity"][j])
+    jt, jv = peak_index(peaks["torque"]), peak_index(peaks["velocity"])  # the rule of every summary
     (cv, jcv), (ca, jca) = cmd["speed"], cmd["acceleration"]
     planned = job.planned_s if job.planned_s is not None else job.duration
     sent = sp.count + stream.START_COPIES + stream.END_REPEATS

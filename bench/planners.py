@@ -2,6 +2,7 @@
 
     python bench/planners.py            # full run (needs casadi: pip install '.[bench]')
     python bench/planners.py --quick    # no reference, one run per planner (smoke test)
+    python bench/planners.py --box      # the planner against the box bound (no casadi needed)
 
 For each move it prints, in one markdown table:
 
@@ -33,7 +34,7 @@ import os
 import statistics
 import sys
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -258,6 +259,73 @@ def compute_table(repeats=5):
     return "\n".join(lines)
 
 
+# ------------------------------------------------------------------------------ box bound
+BOX_ROBOTS = ("vs6556g", "kr6r900", "irb120")
+BOX_MOVES = 20  # random moves per robot, plus its default move
+BOX_SEED = 24
+
+
+@dataclass(frozen=True)
+class _Job:  # what job.checks.keep_limits reads of a job
+    robot: object
+    limits_mode: str = "controller"
+    controller_params: object = None
+
+
+def plan_limits(robot):
+    """The robot with the limits `gen2pac plan` keeps by default (job.checks.keep_limits:
+    controller mode, the command limits less COMMAND_MARGIN where robot.toml gives them)."""
+    from gen2pac.job.checks import keep_limits
+
+    return keep_limits(_Job(robot), "controller")[0].robot
+
+
+def box_table(moves_per_robot=BOX_MOVES, seed=BOX_SEED):
+    """Per robot: the default move and ``moves_per_robot`` random ones (bench/random_moves.moves:
+    uniform in 80 % of every joint range, seed ``seed``), planned as `gen2pac plan` does (default
+    method, N = 20, seed 1, dt 8 ms, controller limits), each duration divided by the box bound
+    (planning.sync.box_bound)."""
+    from random_moves import moves as random_moves
+
+    from gen2pac.planning.plan import plan
+    from gen2pac.planning.sync import box_bound, synchronised
+
+    lines = ["| robot | moves | synchronised profile passes torque | ratio to box bound median | worst | "
+             "worst over all moves | compute s median |", "|---|---|---|---|---|---|---|"]
+    every = ["| robot | start -> goal (deg) | box bound s | planned s | ratio | kept | at bound passes |",
+             "|---|---|---|---|---|---|---|"]
+    for name in BOX_ROBOTS:
+        robot = plan_limits(load_robot(name))
+        pairs = [(None, None), *random_moves(robot, moves_per_robot, seed)]
+        ratios, passing, secs, errors = [], [], [], 0
+        for start, goal in pairs:
+            move = make_move(robot, start, goal)
+            box = box_bound(robot, move.start, move.goal)
+            t0 = time.perf_counter()
+            try:
+                res = plan(robot, move, "timeopt", GASettings(intervals=20), seed=SEED)
+            except Gen2pacError as exc:
+                errors += 1
+                print(f"  {name} ({start}) -> ({goal}): {type(exc).__name__}: {exc}", file=sys.stderr)
+                continue
+            secs.append(time.perf_counter() - t0)
+            at_bound = synchronised(robot, move.start, move.goal, 20, 0.008, beat_s=box) is not None
+            ratio = res.trajectory.duration / box
+            ratios.append(ratio)
+            passing.append(at_bound)
+            label = "default" if start is None else f"({start}) -> ({goal})"
+            every.append(f"| {name} | {label} | {box:.4f} | {res.trajectory.duration:.4f} | {ratio:.5f} | "
+                         f"{res.nodes.info.get('start', '-')} | {'yes' if at_bound else 'no'} |")
+            print("   ", every[-1], file=sys.stderr, flush=True)
+        r = np.array(ratios)
+        ok = r[np.array(passing, dtype=bool)] if len(r) else r
+        med = f"{np.median(ok):.5f}" if len(ok) else "-"
+        worst = f"{ok.max():.5f}" if len(ok) else "-"
+        lines.append(f"| {name} | {len(r)}{f' ({errors} errors)' if errors else ''} | {int(np.sum(passing))} | "
+                     f"{med} | {worst} | {r.max():.5f} | {statistics.median(secs):.2f} |")
+    return "\n".join(lines), "\n".join(every)
+
+
 # ------------------------------------------------------------------------------ derivatives
 def derivatives_table(repeats=30):
     """Torque partials for K states of the VS-6556G: pinocchio computeRNEADerivatives one state at
@@ -313,7 +381,22 @@ def main(argv=None):
                     help="only the cost of the torque partials: pinocchio per state against batched differences")
     ap.add_argument("--compute", action="store_true",
                     help="only the planning compute of each default move (gen2pac plan minus imports)")
+    ap.add_argument("--box", action="store_true",
+                    help="only the planner against the box bound: 21 rest-to-rest moves per robot")
     args = ap.parse_args(argv)
+    if args.box:
+        t0 = time.perf_counter()
+        text, every = box_table()
+        print("# gen2pac plan against the box bound\n")
+        print(f"gen2pac {code_version()}; {os.cpu_count()} CPUs, load average at end {os.getloadavg()[0]:.2f}; "
+              f"per robot its default move and {BOX_MOVES} random moves (seed {BOX_SEED}), planned as "
+              "`gen2pac plan` does (controller limits, friction included); box bound: the slowest joint "
+              "alone within its speed and acceleration limits (planning.sync.box_bound)\n")
+        print(text)
+        print("\nEvery move:\n")
+        print(every)
+        print(f"\ntotal wall time {time.perf_counter() - t0:.0f} s")
+        return
     if args.derivatives:
         print("# torque partials for the NLP's Jacobian\n")
         print(f"gen2pac {code_version()}; {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}\n")

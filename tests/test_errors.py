@@ -355,8 +355,15 @@ def test_bad_ga_settings(tmp_path, no_planning, args, needles):
 
 
 # ---------------------------------------------------------------------------- planning failures
+@pytest.fixture
+def no_sync(monkeypatch):
+    """Without the move's time-synchronised candidate (planning.sync, closed form, no TOPP-RA):
+    every candidate then goes through the re-timing these tests break."""
+    monkeypatch.setattr("gen2pac.planning.plan.synchronised", lambda *a, **k: None)
+
+
 @pytest.mark.slow
-def test_toppra_failure_is_a_planning_error_with_the_return_code(tmp_path, monkeypatch):
+def test_toppra_failure_is_a_planning_error_with_the_return_code(tmp_path, monkeypatch, no_sync):
     import toppra.algorithm as algo
     from toppra.algorithm.algorithm import ParameterizationReturnCode
 
@@ -372,7 +379,7 @@ def test_toppra_failure_is_a_planning_error_with_the_return_code(tmp_path, monke
 
 
 @pytest.mark.slow
-def test_toppra_nan_velocities_are_a_planning_error(tmp_path, monkeypatch):
+def test_toppra_nan_velocities_are_a_planning_error(tmp_path, monkeypatch, no_sync):
     import numpy as np
     import toppra.algorithm as algo
     from toppra.algorithm.algorithm import ParameterizationReturnCode
@@ -387,12 +394,30 @@ def test_toppra_nan_velocities_are_a_planning_error(tmp_path, monkeypatch):
 
 
 @pytest.mark.slow
-def test_planning_error_from_the_retimer(tmp_path, monkeypatch):
+def test_planning_error_from_the_retimer(tmp_path, monkeypatch, no_sync):
     def fail(*a, **k):
         raise PlanningError("the re-timed trajectory still exceeds a limit after 6 tightenings")
 
     monkeypatch.setattr("gen2pac.planning.plan.retime", fail)
     error_line(plan(tmp_path, *SMALL), 1, "still exceeds a limit")
+
+
+@pytest.mark.slow
+def test_the_synchronised_candidate_needs_no_toppra(tmp_path, monkeypatch):
+    """A rest-to-rest move whose every path TOPP-RA fails on is still planned where the
+    synchronised profile passes its own check (planning.sync): verified, and plan.json says so."""
+    import json
+
+    def fail(*a, **k):
+        raise PlanningError("the re-timed trajectory still exceeds a limit after 6 tightenings")
+
+    monkeypatch.setattr("gen2pac.planning.plan.retime", fail)
+    monkeypatch.setattr("gen2pac.planning.retime.retime", fail)
+    r = plan(tmp_path, *SMALL)
+    assert r.exit_code == 0, r.output
+    move = json.loads((tmp_path / "out" / "plan.json").read_text())["moves"][0]
+    assert move["planner"]["start"] == "synchronised" and move["verification"]["passed"]
+    assert move["retiming"]["profile"].startswith("time-synchronised")
 
 
 # ---------------------------------------------------------------------------- the CLI's own handling

@@ -3,6 +3,7 @@ keeps the shortest verified trajectory."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from typing import Callable
 
@@ -13,7 +14,10 @@ from gen2pac.model.robot import Robot
 from gen2pac.planning.blas import one_blas_thread
 from gen2pac.planning.path import line_nodepath
 from gen2pac.planning.retime import check_leg_gravity, retime
+from gen2pac.planning.sync import synchronised
 from gen2pac.types import DEFAULT_METHOD, GASettings, Leg, NodePath, Plan, Trajectory, default_settings
+
+SYNC_GAIN = 1e-4  # the synchronised candidate replaces a planned path only if more than 0.01 % faster
 
 
 def leg_robot(robot: Robot, leg: Leg) -> Robot:
@@ -76,7 +80,12 @@ def retime_best(robot: Robot, leg: Leg, nodes: NodePath, method: str, intervals:
     the default method, if no planned path can be re-timed (e.g. one grazes a joint limit between
     samples), the documented fallback is the straight line through ``intervals + 1`` nodes.
     Gravity is not checked along the candidates: a pose in motion can need less than its static
-    gravity torque, and TOPP-RA decides (start and goal are checked by :func:`plan`)."""
+    gravity torque, and TOPP-RA decides (start and goal are checked by :func:`plan`).
+
+    A rest-to-rest move of the default method has one more candidate, the time-synchronised
+    profile that reaches the box bound (planning.sync; verified the same way, slowed uniformly
+    where the torques need it); it is kept if more than SYNC_GAIN shorter than the best re-timed
+    path (below that the planned path stays: the same time, nodes evenly along the path)."""
     best = None
     failures = []
     retimed = {}
@@ -97,11 +106,18 @@ def retime_best(robot: Robot, leg: Leg, nodes: NodePath, method: str, intervals:
             cand = replace(cand, q=tr.node_q)
         if best is None or tr.duration < best[1].duration:
             best = (cand, tr)
+    if len(leg.waypoints) == 2 and method != "thesis":  # the box bound's own profile (planning.sync)
+        beat = math.inf if best is None else best[1].duration * (1.0 - SYNC_GAIN)
+        sync = synchronised(robot, leg.start, leg.goal, intervals, dt, beat_s=beat, info=nodes.info)
+        if sync is not None:
+            retimed["synchronised"] = round(sync[1].duration, 6)
+            if sync[1].duration < beat:
+                best = sync
     planned_ok = any(k != "straight-line" for k in retimed)
     if best is not None and (planned_ok or not failures):
         cand, traj = best
         info = dict(cand.info)
-        if nodes.alternatives:
+        if len(retimed) > 1:
             info["retimed_duration_s"] = retimed
         if failures:
             info["not_retimeable"] = failures

@@ -42,10 +42,11 @@ def test_main_job_writes_wincaps_project(vs_out):
     ex = plan["execution"]["denso-rc7"]
     assert len(moves) - 1 == ex["points"]  # the motions the virtual controller chose
     assert ex["predicted_s"] <= ex["naive_predicted_s"]
-    # the plan keeps the RC8's command limits (estimated VS060 figures, J2 150 deg/s): slower than the PTP
-    # program, whose motion they do not bind; the same path on physics alone is faster than the program
+    # the plan keeps the RC8's command limits (estimated: the catalogue speeds, J2 240 deg/s, less 1 %);
+    # the one-line PTP program (the same speeds and accelerations, and the @E settling) is predicted
+    # slower; the same path on physics alone is faster than both
     assert plan["limits_mode"]["mode"] == "controller" and "margin" in plan["limits_mode"]
-    assert plan["cycle"]["physics_only_same_path_s"] < ex["predicted_s"] < ex["planned_s"]
+    assert plan["cycle"]["physics_only_same_path_s"] < ex["planned_s"] < ex["predicted_s"]
     first_move = next(i for i, ln in enumerate(body) if ln.startswith("MOVE"))
     assert body.index("TAKEARM") < first_move < body.index("GIVEARM")
     assert "TAKEARM" in body and "GIVEARM" in body and body[-2] == "END"

@@ -52,10 +52,28 @@ def command_use(folder):
 def test_the_vs6556g_gives_command_limits_with_their_source():
     p = load_params(load_robot("vs6556g"))
     assert p.stream_period_s == 0.008
-    assert np.allclose(np.degrees(p.stream_accel)[1], 964.9) and np.allclose(np.degrees(p.stream_speed)[1], 150.0)
+    assert np.allclose(np.degrees(p.stream_accel)[1], 964.9) and np.allclose(np.degrees(p.stream_speed)[1], 240.0)
     d = p.command_dict()
     assert d["estimated"] is True
-    assert "VS060" in d["provenance"]["stream_speed_deg_s"] and "VS060" in d["provenance"]["stream_accel_deg_s2"]
+    assert "catalogue maximum joint speeds" in d["provenance"]["stream_speed_deg_s"]
+    assert "153" in d["provenance"]["stream_speed_deg_s"]
+    assert "VS060" in d["provenance"]["stream_accel_deg_s2"]
+
+
+@pytest.mark.parametrize("name", ["vs6556g", "kr6r900", "irb120", "planar3"])
+def test_one_set_of_figures_per_robot(name):
+    """Issue 24: a command speed estimate is the robot's own speed limit (its catalogue figure)
+    unless a source gives slave-mode figures for it, and a command acceleration estimate is the
+    PTP model's (one estimate, one source); no robot carries another robot's figures."""
+    robot = load_robot(name)
+    p = load_params(robot)
+    if not p.has_command_limits:
+        return
+    prov = p.command_dict()["provenance"]
+    if "slave mode" not in prov["stream_speed_deg_s"].lower():
+        assert np.allclose(p.stream_speed, robot.v_max, rtol=1e-4), (np.degrees(p.stream_speed), np.degrees(robot.v_max))
+    if "slave mode" not in prov["stream_accel_deg_s2"].lower():
+        assert np.allclose(p.stream_accel, p.accel, rtol=1e-9)
 
 
 @pytest.mark.parametrize("name", ["kr6r900", "irb120"])
@@ -89,7 +107,7 @@ def test_the_default_plan_keeps_the_command_limits_at_the_stream_period(default_
     assert plan["limits_mode"]["mode"] == "controller" and plan["limits_mode"]["margin"] == COMMAND_MARGIN
     j2 = plan["limits"][1]
     assert j2["speed_limit"] == "command" and j2["accel_limit"] == "command"
-    assert math.isclose(j2["max_speed_deg_s"], 150.0 * (1 - COMMAND_MARGIN), rel_tol=1e-6)
+    assert math.isclose(j2["max_speed_deg_s"], 240.0 * (1 - COMMAND_MARGIN), rel_tol=1e-6)
     assert math.isclose(j2["max_accel_deg_s2"], 964.9 * (1 - COMMAND_MARGIN), rel_tol=1e-6)
     assert plan["command_limits"]["stream_accel_deg_s2"][1] == 964.9
     assert "Limits kept" in (default_project / "denso-rc7" / "README.txt").read_text()

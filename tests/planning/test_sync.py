@@ -82,14 +82,23 @@ def test_candidate_is_verified_or_slowed_or_dropped():
     assert len(nodes.q) == 21 and np.array_equal(nodes.q[0], move.start)
 
 
+# command speeds lower than the catalogue's, as a pendant may show (DENSO's VS060 MoveIt figures, the
+# VS-6556G's shipped command speeds before issue 24), deg/s
+SLOWER_COMMAND_DEG_S = [225.0, 150.0, 163.8, 225.0, 173.1, 360.0]
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("name, start, goal", [
+@pytest.mark.parametrize("name, start, goal, speeds", [
     # bench/planners.py --box moves (seed 24) where the planner stopped 0.58 % and 0.89 % above the bound
-    ("vs6556g", "21.5,-35.5,-59.4,-126.6,92.7,206.8", "35.7,-75.3,-9.4,43.0,-73.8,57.4"),
-    ("kr6r900", "-58.8,-77.5,-18.4,-38.4,-13.1,-93.8", "-115.7,-99.8,49.3,-38.5,49.0,217.0"),
+    ("vs6556g", "21.5,-35.5,-59.4,-126.6,92.7,206.8", "35.7,-75.3,-9.4,43.0,-73.8,57.4", SLOWER_COMMAND_DEG_S),
+    ("kr6r900", "-58.8,-77.5,-18.4,-38.4,-13.1,-93.8", "-115.7,-99.8,49.3,-38.5,49.0,217.0", None),
+    ("kr6r900", "-32.5,-75.7,-44.0,-111.9,8.5,205.1", "76.4,-72.3,8.4,-12.8,8.3,-267.0", None),  # 0.84 %
 ])
-def test_plan_reaches_the_box_bound(name, start, goal):
+def test_plan_reaches_the_box_bound(name, start, goal, speeds):
     robot = controller_robot(name)
+    if speeds is not None:
+        p = load_params(robot)
+        robot = robot.physics_only().with_command_limits(np.radians(speeds), p.stream_accel, COMMAND_MARGIN)
     move = make_move(robot, start, goal)
     res = pipeline.plan(robot, move, "timeopt", GASettings(intervals=20), seed=1)
     bound = box_bound(robot, move.start, move.goal)

@@ -118,10 +118,11 @@ def test_fig29_imports_replans_and_is_predicted_faster(tmp_path):
     plan = json.loads((out / "plan.json").read_text())
     c = plan["import"]
     assert c["total"]["new_predicted_s"] < c["total"]["old_predicted_s"] - 0.1
-    # planned within the RC8's (estimated) command limits, which bind streaming, not the PTP program:
-    # the plan is slower than the new program there; on physics alone the same path is faster
+    # planned within the RC8's (estimated) command limits, the catalogue speeds less 1 %: the new PTP
+    # program (the same speeds, and the @E settling) is predicted slower; on physics alone the same
+    # path is faster than both
     assert plan["limits_mode"]["mode"] == "controller" and c["planned_limits"] == "physics model and command limits"
-    assert plan["cycle"]["physics_only_same_path_s"] <= c["moves"][0]["new_predicted_s"] <= c["moves"][0]["planned_s"]
+    assert plan["cycle"]["physics_only_same_path_s"] <= c["moves"][0]["planned_s"] <= c["moves"][0]["new_predicted_s"]
     assert (out / "import-report.txt").read_text().count("J20 -> J30") == 2
     assert "MOVE P, @E J" in (out / "denso-rc7" / "MOTION.pac").read_text()
     job, _w = load_job(job_out)

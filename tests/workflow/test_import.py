@@ -50,11 +50,21 @@ def test_fig29_reads_as_one_move_through_the_nine_pass_points(vs):
                                      "kuka-krc4/PICKPLACE_S.src", "abb-irc5/PICKPLACE.mod"])
 def test_import_of_an_emitted_program_gives_back_its_job(vs, emitted):
     """import(emit(job)) == job: the golden cell's programs (emitted from fixtures/jobs/pickplace.toml)
-    read back to the same points in the same order, exact stops as exact stops, pass points as
-    vias, the actions in order (the csv target writes a trajectory, not a program: no reader)."""
+    read back to the same points in the same order (and the planned points a program passes where
+    it follows the plan), exact stops as exact stops, pass points as vias, the actions in order (the
+    csv target writes a trajectory, not a program: no reader)."""
     job, _w = load_job(ROOT / "fixtures" / "jobs" / "pickplace.toml")
     imp = read_import(GOLDEN / emitted, vs)
-    assert _deg(imp.job.legs) == _deg(job.legs)
+    if not emitted.startswith("denso"):
+        # where a program follows the plan (a KUKA TIME_BLOCK spline, ABB's timed MoveAbsJ chain on the
+        # move through mid), it passes planned points: they read back as vias, the job's among them
+        for (s1, v1, g1), (s0, v0, g0) in zip(_deg(imp.job.legs), _deg(job.legs)):
+            assert (s1, g1) == (s0, g0) and len(v1) >= len(v0)
+            it = iter(v1)
+            assert all(any(v == w for w in it) for v in v0), (v0, v1)  # in order
+        assert len(imp.job.legs) == len(job.legs)
+    else:
+        assert _deg(imp.job.legs) == _deg(job.legs)
     for got, want in zip(imp.job.legs, job.legs):
         assert [(a.kind, a.on, a.seconds) for a in got.actions] == [(a.kind, a.on, a.seconds) for a in want.actions]
         want_signals = [a.name if emitted.startswith("abb") else a.signal for a in want.actions]

@@ -29,7 +29,8 @@ from gen2pac.cli.common import handle_errors
 @click.option("--method", default="timeopt", show_default=True, type=click.Choice(["timeopt", "thesis"]),
               help="timeopt: the thesis's acceleration parameterisation solved for minimum time (an NLP from two "
                    "starts on two cores: a minimum-effort path and the thesis GA's elite); thesis: the "
-                   "thesis's GA as published. Both are re-timed by TOPP-RA.")
+                   "thesis's GA as published. Both are re-timed by TOPP-RA; a rest-to-rest timeopt move also "
+                   "tries the time-synchronised profile of the box bound.")
 @click.option("--payload", metavar="KG", help="Payload mass at the flange, kg.")
 @click.option("--payload-com", metavar="X,Y,Z", help="Payload centre of mass in the flange frame, m.")
 @click.option("--payload-inertia", metavar="IXX,IYY,IZZ", help="Payload inertia about its centre of mass, kg m^2.")

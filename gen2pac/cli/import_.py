@@ -58,7 +58,7 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
     from pathlib import Path
 
     from gen2pac.errors import UserError
-    from gen2pac.job.file import dump_job
+    from gen2pac.job.file import WRITTEN_MARK, dump_job, written_by_gen2pac
     from gen2pac.model.robot import load_robot
     from gen2pac.output.folder import check_destination, write_folder
     from gen2pac.planning.runner import total_units
@@ -73,6 +73,9 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
             raise UserError(f"--job-out {job_out!r} is a folder; give a file name such as cell.toml")
         if job_path.exists() and not force:
             raise UserError(f"--job-out {job_out!r} exists; add --force to replace it, or give another file")
+        if job_path.exists() and not written_by_gen2pac(job_path):
+            raise UserError(f"--job-out {job_out!r} exists and gen2pac did not write it (its first line is not "
+                            f"{WRITTEN_MARK!r}); --force replaces only job files gen2pac wrote: give another file")
         if not job_path.parent.exists():
             raise UserError(f"--job-out {job_out!r}: folder {str(job_path.parent)!r} does not exist")
     robot = load_robot(name=robot_name)

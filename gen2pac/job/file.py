@@ -332,11 +332,26 @@ def _action_toml(a: Action) -> str:
     return "{ " + ", ".join(parts) + " }"
 
 
+# the first line of every job file gen2pac writes (a TOML comment: the loader ignores it); ``--force``
+# replaces only a file that begins with it
+WRITTEN_MARK = "# written by gen2pac: --force may replace this file"
+
+
+def written_by_gen2pac(path: str | Path) -> bool:
+    """Whether the file at ``path`` begins with :data:`WRITTEN_MARK` (a job file gen2pac wrote)."""
+    try:
+        with open(path, "rb") as f:
+            first = f.readline(len(WRITTEN_MARK) + 2)
+    except OSError:
+        return False
+    return first.rstrip(b"\r\n") == WRITTEN_MARK.encode("ascii")
+
+
 def dump_job(job: Job, header: str = "") -> str:
     """A job file (JOB_SCHEMA's keys) that :func:`load_job` reads back into ``job``'s moves: every
-    named point as controller degrees (``point_table``), the moves with their via points and
-    actions, the robot, name, targets and seed."""
-    lines = [f"# {h}" for h in header.splitlines()] + [
+    named point as controller degrees (``point_table``), the moves with their via points, actions
+    and payloads, the robot, name, targets and seed; the first line is :data:`WRITTEN_MARK`."""
+    lines = [WRITTEN_MARK] + [f"# {h}" for h in header.splitlines()] + [
         f"robot = {_toml_value(job.robot.name)}", f"name = {_toml_value(job.name)}"]
     if job.title:
         lines.append(f"title = {_toml_value(job.title)}")

@@ -28,6 +28,8 @@ from gen2pac.cli.common import handle_errors
 @click.option("--limits", "limits", type=click.Choice(["controller", "physics"]), default="controller",
               show_default=True, help="As for `gen2pac plan`: keep the controller's command limits, or plan on the "
                                       "physics model alone.")
+@click.option("--payload", "payload", type=click.FloatRange(min=0.0), default=None, metavar="KG",
+              help="Payload mass every move carries, kg (a program's payload cannot be read: 0 kg without this).")
 @click.option("--job-out", "job_out", type=click.Path(dir_okay=False), metavar="FILE",
               help="Also write the job that was read as a job file (TOML), to edit and plan with `gen2pac plan --job`.")
 @click.option("--name", default=None, help="New program name (default: the old program's).")
@@ -41,8 +43,8 @@ from gen2pac.cli.common import handle_errors
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar or summary.")
 @click.option("--debug", is_flag=True, help="Show tracebacks.")
 @handle_errors
-def import_command(program, robot_name, out, jtable, config_dat, targets, free_via, limits, job_out, name, intervals,
-                   seed, jobs, force, quiet, debug):
+def import_command(program, robot_name, out, jtable, config_dat, targets, free_via, limits, payload, job_out, name,
+                   intervals, seed, jobs, force, quiet, debug):
     """Make an existing program faster: read PROGRAM (RC7 .pac with the programs it CALLs, RC8 .pcs,
     KRL .src with its .dat, RAPID .mod) as a job (exact stops end moves, pass points are via points,
     I/O and waits stay in order), plan it, and write the new program for the same controller into
@@ -63,7 +65,7 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
     from gen2pac.output.folder import check_destination, write_folder
     from gen2pac.planning.runner import total_units
     from gen2pac.targets.source import skipped_summary
-    from gen2pac.workflow.importer import read_import, run_import, table_lines
+    from gen2pac.workflow.importer import read_import, read_summary, run_import, table_lines
 
     out_path = Path(out)
     check_destination(out_path, force)
@@ -81,16 +83,11 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
     robot = load_robot(name=robot_name)
     skipped_targets: list[str] = []
     imp = read_import(program, robot, jtable=jtable, config_dat=config_dat, targets=targets, free_via=free_via,
-                      name=name, seed=seed, intervals=intervals, skipped_targets=skipped_targets, limits=limits)
+                      name=name, seed=seed, intervals=intervals, skipped_targets=skipped_targets, limits=limits,
+                      payload=payload)
     job = imp.job
     if not quiet:
-        n_via = sum(len(leg.vias) for leg in job.legs)
-        n_act = sum(len(leg.actions) for leg in job.legs)
-        others = [Path(f).name for f in imp.files[1:]]
-        click.echo(f"read {Path(program).name}{' (+ ' + ', '.join(others) + ')' if others else ''}: "
-                   f"{len(job.legs)} move{'s' if len(job.legs) != 1 else ''}, {n_via} via point"
-                   f"{'s' if n_via != 1 else ''}, {n_act} action{'s' if n_act != 1 else ''}; predicted "
-                   f"{imp.prediction.cycle_s:.3f} s as written", err=True)
+        click.echo(read_summary(imp), err=True)
         if imp.skipped:
             click.echo(f"  {skipped_summary(imp.skipped)}", err=True)
         for line in skipped_targets + imp.notes:

@@ -368,8 +368,12 @@ def dump_job(job: Job, header: str = "") -> str:
         lines += ["", "[planner]", *planner]
     if not job.path_program:
         lines += ["", "[program]", "path_program = false"]
+    carried = 0.0
     for leg in job.legs:
         lines += ["", "[[moves]]", f"to = {_toml_value(leg.goal_name)}"]
+        if leg.payload.mass != carried:  # the mass only: what gen2pac import sets (--payload)
+            lines.append(f"payload_kg = {_toml_value(leg.payload.mass)}")
+            carried = leg.payload.mass
         if leg.via_names:
             lines.append(f"via = [{', '.join(_toml_value(v) for v in leg.via_names)}]")
         if leg.actions:

@@ -56,6 +56,7 @@ class Imported:
     replaced: list[tuple[str, int, str]]
     notes: list[str] = field(default_factory=list)
     before_first: list[tuple[str, int, str]] = field(default_factory=list)  # actions before the first move
+    vias_read: int = 0  # the program's pass points that became via points (before --free-via)
 
     @property
     def files(self) -> list[str]:
@@ -213,11 +214,12 @@ def collinear_vias(leg: Leg, tol_deg: float = 1e-3) -> bool:
 def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, targets: tuple[str, ...] = (),
                 free_via: bool = False, name: str | None = None, seed: int = 1, method: str = "timeopt",
                 intervals: int | None = None, skipped_targets: list[str] | None = None,
-                limits: str = "controller") -> Imported:
+                limits: str = "controller", payload: float | None = None) -> Imported:
     """Read the program at ``path`` into a Job for ``robot`` (module docstring); ``limits``: which
-    limits the plan keeps (job.checks.keep_limits)."""
+    limits the plan keeps (job.checks.keep_limits); ``payload``: the mass every move carries, kg
+    (``--payload``; a program's payload cannot be read: 0 kg without it, said so in the notes)."""
     from gen2pac.execution.params import load_params
-    from gen2pac.job.checks import check_leg
+    from gen2pac.job.checks import check_leg, make_payload
     from gen2pac.targets import resolve_targets
     from gen2pac.targets.registry import family_named, source_target
     from gen2pac.workflow.simulate import predict, read_program
@@ -238,13 +240,19 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
     notes = [f"note: {n}" for n in getattr(prog, "notes", [])]
     cache: dict = {}
     legs, point_deg, replaced, before_first = build_legs(steps, robot, free_via, notes, cache)
+    vias_read = sum(len(il.lines) - 1 for il in legs)  # a move's lines: its pass points and its goal
+    notes.append(_payload_note(robot, payload))
     for il in legs:
+        if payload is not None:
+            il.leg = replace(il.leg, payload=make_payload(payload, None, None))
         try:
             check_leg(il.leg, robot)
         except UserError as exc:
             raise UserError(f"{il.files[-1]}:{il.lines[-1]}: {exc}") from None
     tgts = resolve_targets(tuple(targets), src_target, robot, skipped_targets)
     job_name = name or getattr(prog, "name", None) or path.stem
+    if name is None:
+        job_name = _unsuffixed(job_name, tgts, path, notes)
     n = intervals_for(method, legs, intervals)
     if n != default_settings(method).intervals and intervals is None:
         notes.append(f"note: the planner takes {n} intervals per segment (the longest move has "
@@ -265,7 +273,53 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
     if jtable is not None and hasattr(prog, "files"):
         prog.files.append(str(jtable))
     skipped = list(getattr(prog, "skipped", []))
-    return Imported(job, family, src_target, prog, prediction, legs, skipped, replaced, notes, before_first)
+    return Imported(job, family, src_target, prog, prediction, legs, skipped, replaced, notes, before_first,
+                    vias_read)
+
+
+def read_summary(imp: Imported) -> str:
+    """The line ``import`` prints once the program is read: moves, via points (as read; with
+    ``--free-via`` left to the planner), actions and the old program's predicted time."""
+    job = imp.job
+    n_act = sum(len(leg.actions) for leg in job.legs)
+    others = [Path(f).name for f in imp.files[1:]]
+    n_via = sum(len(leg.vias) for leg in job.legs)
+    via = f"{imp.vias_read} via point{'s' if imp.vias_read != 1 else ''}"
+    if imp.vias_read != n_via:
+        via += " (--free-via: left to the planner)"
+    return (f"read {Path(imp.files[0]).name}{' (+ ' + ', '.join(others) + ')' if others else ''}: "
+            f"{len(job.legs)} move{'s' if len(job.legs) != 1 else ''}, {via}, {n_act} action"
+            f"{'s' if n_act != 1 else ''}; predicted {imp.prediction.cycle_s:.3f} s as written")
+
+
+def _payload_note(robot, payload: float | None) -> str:
+    """What the import plans as the payload, one line: a program's payload (a mass in its comments,
+    a load setting) is not read."""
+    from gen2pac.job.checks import check_payload, make_payload
+
+    if payload is None:
+        return ("note: the payload is planned as 0 kg: gen2pac cannot read a payload from a program (its comments, "
+                "its load data); --payload KG sets the mass every move carries")
+    warn = check_payload(robot, make_payload(payload, None, None))
+    return (f"note: every move is planned carrying {payload:g} kg (--payload; the program's own payload is not read)"
+            + (f"; {warn}" if warn else ""))
+
+
+def _unsuffixed(name: str, tgts, path: Path, notes: list[str]) -> str:
+    """The job's name for a program whose name ends in the suffix a target appends to one of its
+    programs (KUKA's spline program ``{name}_S``): without it, so that program keeps the source's
+    name (TEND_S.src -> TEND.src and TEND_S.src, not TEND_S.src and TEND_S_S.src)."""
+    for t in tgts:
+        for template, pattern, *_ in t.files:
+            m = re.fullmatch(r"\{name\}([A-Za-z0-9_]+)\.[A-Za-z0-9]+", pattern)
+            if m and name.upper().endswith(m.group(1).upper()) and len(name) > len(m.group(1)):
+                base = name[: -len(m.group(1))]
+                plain = next((p for _t, p, *_ in t.files if p.startswith("{name}.")), pattern).format(name=base)
+                notes.append(f"note: the new programs are {plain} and {pattern.format(name=base)}: {t.name} appends "
+                             f"{m.group(1)} to its {template.split('.')[0]} program's name, so that one keeps "
+                             f"{path.name}'s name (not {pattern.format(name=name)}); --name sets another")
+                return base
+    return name
 
 
 # ------------------------------------------------------------------------------ before / after

@@ -163,3 +163,75 @@ def test_import_cli_errors_are_one_line(tmp_path):
     res = CliRunner().invoke(main, ["import", str(PROGS / "kuka" / "PALLET.src"), "--robot", "kr6r900", "--out",
                                     str(tmp_path / "o"), "--jtable", str(PROGS / "denso_rc8" / "taught.csv")])
     assert res.exit_code == 2 and "--jtable" in res.output and not (tmp_path / "o").exists()
+
+
+# ----------------------------------------------------------------------------- issue 24
+def test_force_replaces_only_a_job_file_gen2pac_wrote(tmp_path):
+    """--job-out FILE --force: a user's own job file is refused before anything is planned (named,
+    exit 2, untouched); a file dump_job wrote carries the mark that lets --force replace it."""
+    mine = tmp_path / "cell.toml"
+    mine.write_text("# my cell, by hand\nrobot = \"vs6556g\"\n")
+    before = mine.read_bytes()
+    res = CliRunner().invoke(main, ["import", str(PROGS / "denso" / "PICKP.pac"), "--robot", "vs6556g", "--out",
+                                    str(tmp_path / "o"), "--job-out", str(mine), "--force"])
+    assert res.exit_code == 2, res.output
+    assert res.output.startswith("error: ") and res.output.count("\n") == 1 and "cell.toml" in res.output
+    assert "gen2pac did not write" in res.output
+    assert mine.read_bytes() == before and not (tmp_path / "o").exists()
+    from gen2pac.job.file import written_by_gen2pac
+
+    imp = read_import(PROGS / "denso" / "PICKP.pac", load_robot(name="vs6556g"))
+    mine.write_text(dump_job(imp.job, "from PICKP.pac"))
+    assert written_by_gen2pac(mine) and load_job(mine)[1] == []
+    mine.write_text("robot = \"vs6556g\"\n")
+    assert not written_by_gen2pac(mine)
+
+
+def test_a_spline_program_named_x_s_is_not_named_x_s_s(tmp_path):
+    """TEND_S.src: the job is TEND, so the spline program keeps the source's name (TEND_S.src) and
+    the PTP program is TEND.src (not TEND_S.src and TEND_S_S.src)."""
+    src = (PROGS / "kuka" / "PALLET.src").read_text(encoding="latin-1").replace("DEF PALLET(", "DEF TEND_S(")
+    (tmp_path / "TEND_S.src").write_text(src, encoding="latin-1")
+    (tmp_path / "TEND_S.dat").write_text((PROGS / "kuka" / "PALLET.dat").read_text(encoding="latin-1")
+                                         .replace("PALLET", "TEND_S"), encoding="latin-1")
+    imp = read_import(tmp_path / "TEND_S.src", load_robot(name="kr6r900"))
+    assert imp.job.name == "TEND"
+    assert any("TEND_S.src" in n and "TEND.src" in n for n in imp.notes)
+    assert read_import(tmp_path / "TEND_S.src", load_robot(name="kr6r900"), name="CELL").job.name == "CELL"
+
+
+def test_free_via_counts_the_via_points_read_not_zero(vs, tmp_path):
+    """The read line counts the program's pass points; with --free-via it says they are left to the
+    planner instead of "0 via points"; a program without any says nothing of --free-via."""
+    from gen2pac.workflow.importer import read_summary
+
+    free = read_import(FIG29 / "MOTION.pac", vs, jtable=FIG29 / "JTABLE.pac", free_via=True)
+    line = read_summary(free)
+    assert "9 via points (--free-via: left to the planner)" in line and "0 via" not in line
+    kept = read_summary(read_import(FIG29 / "MOTION.pac", vs, jtable=FIG29 / "JTABLE.pac"))
+    assert "9 via points," in kept and "--free-via" not in kept
+    (tmp_path / "A.pac").write_text("PROGRAM A\n  J1 = (0, 0, 90, 0, 90, 0)\n  J2 = (10, 0, 90, 0, 90, 0)\n"
+                                    "  MOVE P, @E J1\n  MOVE P, @E J2\nEND\n")
+    none = read_import(tmp_path / "A.pac", vs, free_via=True)
+    assert "--free-via" not in read_summary(none) and not [n for n in none.notes if "--free-via" in n]
+
+
+def test_the_payload_cannot_be_read_and_is_said_so(vs):
+    imp = read_import(PROGS / "denso" / "PICKP.pac", vs)
+    notes = [n for n in imp.notes if "payload" in n]
+    assert len(notes) == 1 and "0 kg" in notes[0] and "--payload KG" in notes[0]
+    heavy = read_import(PROGS / "denso" / "PICKP.pac", vs, payload=2.5)
+    assert all(leg.payload.mass == 2.5 for leg in heavy.job.legs)
+    assert not [n for n in heavy.notes if "cannot" in n and "payload" in n]
+    assert any("2.5 kg" in n for n in heavy.notes)
+    back = load_job_text(dump_job(heavy.job))
+    assert all(leg.payload.mass == 2.5 for leg in back.legs)
+
+
+def load_job_text(text: str):
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        p = Path(d) / "job.toml"
+        p.write_text(text)
+        return load_job(p)[0]

@@ -144,6 +144,10 @@ class Leg:
         payload: the payload carried on this leg.
         actions: what the program does after the exact stop at ``goal``.
         start_name, goal_name, via_names: the job's point names (for comments; None: unnamed).
+        speed_pct, accel_pct: the programmer's speed and acceleration for the move, % of the
+            controller's 100 % (``gen2pac import`` keeps them; program.py slows the plan to them).
+        settle: whether the exact stop at ``goal`` waits for the axes to settle (DENSO ``@E``);
+            False: the move ends when the command arrives (DENSO ``@0``; other targets always settle).
     """
 
     start: np.ndarray
@@ -158,6 +162,9 @@ class Leg:
     start_name: str | None = None
     goal_name: str | None = None
     via_names: tuple[str, ...] = ()
+    speed_pct: float = 100.0
+    accel_pct: float = 100.0
+    settle: bool = True
 
     @property
     def waypoints(self) -> list[np.ndarray]:
@@ -447,6 +454,9 @@ class ProgramLeg:
         actions: what the program does after the leg's exact stop.
         payload_kg: the payload carried on the leg (for comments).
         names: position in ``points`` -> the job's point name.
+        speed_cap_pct, accel_cap_pct: the leg's speed and acceleration at most, % of the
+            controller's 100 % (the programmer's, Leg.speed_pct / accel_pct): the "100 %" of its motions.
+        settle: whether its goal's exact stop settles (Leg.settle).
     """
 
     index: int
@@ -458,6 +468,9 @@ class ProgramLeg:
     actions: tuple[Action, ...] = ()
     payload_kg: float = 0.0
     names: tuple[tuple[int, str], ...] = ()
+    speed_cap_pct: float = 100.0
+    accel_cap_pct: float = 100.0
+    settle: bool = True
 
 
 @dataclass(frozen=True)

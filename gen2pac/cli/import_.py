@@ -25,6 +25,9 @@ from gen2pac.cli.common import handle_errors
               help="Output target (repeatable, or `all`; default: the program's own controller).")
 @click.option("--free-via", "free_via", is_flag=True,
               help="Let the planner drop the program's pass points (default: the new path passes through them).")
+@click.option("--full-speed", "full_speed", is_flag=True,
+              help="Move at 100 % (default: each move at the old program's speed and acceleration, the slowest of "
+                   "its motions; the table shows both).")
 @click.option("--limits", "limits", type=click.Choice(["controller", "physics"]), default="controller",
               show_default=True, help="As for `gen2pac plan`: keep the controller's command limits, or plan on the "
                                       "physics model alone.")
@@ -43,13 +46,14 @@ from gen2pac.cli.common import handle_errors
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar or summary.")
 @click.option("--debug", is_flag=True, help="Show tracebacks.")
 @handle_errors
-def import_command(program, robot_name, out, jtable, config_dat, targets, free_via, limits, payload, job_out, name,
-                   intervals, seed, jobs, force, quiet, debug):
+def import_command(program, robot_name, out, jtable, config_dat, targets, free_via, full_speed, limits, payload, job_out,
+                   name, intervals, seed, jobs, force, quiet, debug):
     """Make an existing program faster: read PROGRAM (RC7 .pac with the programs it CALLs, RC8 .pcs,
     KRL .src with its .dat, RAPID .mod) as a job (exact stops end moves, pass points are via points,
     I/O and waits stay in order), plan it, and write the new program for the same controller into
     DIR with import-report.txt and plan.json: per move and in total the old program's predicted
-    time, the new one's and the planned time.
+    time, the new one's at the old program's speeds and at 100 %, and the planned time. The new
+    program keeps each move's speed and stop (DENSO @0 / @E) unless --full-speed.
 
     \b
     Examples:
@@ -84,7 +88,7 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
     skipped_targets: list[str] = []
     imp = read_import(program, robot, jtable=jtable, config_dat=config_dat, targets=targets, free_via=free_via,
                       name=name, seed=seed, intervals=intervals, skipped_targets=skipped_targets, limits=limits,
-                      payload=payload)
+                      payload=payload, full_speed=full_speed)
     job = imp.job
     if not quiet:
         click.echo(read_summary(imp), err=True)

@@ -221,6 +221,7 @@ class MotionRecord:
         start_s, end_s: when it starts and when its command reaches the target (a dwell: ends).
         line: source line (None for emitted programs that were not read back).
         detail: the controller settings that shaped it (speed, pass mode, ...).
+        limits: a PTP motion's commanded axis limits (v, a, d: rad/s, rad/s^2), None for the others.
     """
 
     label: str
@@ -229,6 +230,7 @@ class MotionRecord:
     end_s: float
     line: int | None = None
     detail: str = ""
+    limits: tuple | None = field(default=None, compare=False, repr=False)
 
     @property
     def duration_s(self) -> float:
@@ -408,7 +410,8 @@ def execute(q0: np.ndarray, steps: Sequence[Step], settle_s: float, *, model: st
         end = start + prof.duration
         if prof.duration > 0:
             parts.append(_Contribution(start, dq=dq, profile=prof))
-        records.append(MotionRecord(step.label, "ptp", start, end, step.line, step.detail))
+        records.append(MotionRecord(step.label, "ptp", start, end, step.line, step.detail,
+                                    (np.asarray(step.v), np.asarray(step.a), np.asarray(step.d))))
         target = np.asarray(step.target, dtype=float)
         motion_end = max(motion_end, end)
         if step.release == "decel":

@@ -73,6 +73,13 @@ JOB_SCHEMA = Table((
                                        "for an input (`on` defaults to true), `{ wait_s = t }` waits t s; `name` "
                                        "gives a number its ABB signal name"),
         *_PAYLOAD_KEYS,
+        Key("speed_pct", Number(minimum=1.0, maximum=100.0, unit="%"), doc="the move's speed at most, % of the "
+                                                                          "controller's 100 % (default 100; the "
+                                                                          "plan is slowed down to it)"),
+        Key("accel_pct", Number(minimum=1.0, maximum=100.0, unit="%"), doc="its acceleration at most, % (default "
+                                                                          "100)"),
+        Key("settle", Bool(), doc="DENSO: false ends the move when the command arrives (@0) instead of after the "
+                                  "encoder check (@E, default true)"),
     ))), required=True, doc="The moves, in program order."),
     Key("planner", Table((
         Key("intervals", Integer(minimum=3), doc="time intervals N per move segment (N + 1 node points); default "
@@ -264,7 +271,9 @@ def load_job(path: str | Path, *, robot_override=None, targets: tuple[str, ...] 
         leg = Leg(start=q, goal=goal, start_deg=points.deg[cur_name], goal_deg=points.deg[mv["to"]],
                   vias=tuple(vias), via_deg=tuple(points.deg[v] for v in via_names), index=i, payload=payload,
                   actions=tuple(_action(path, f"{key}.after[{k}]", a) for k, a in enumerate(mv.get("after", []))),
-                  start_name=cur_name, goal_name=mv["to"], via_names=tuple(via_names))
+                  start_name=cur_name, goal_name=mv["to"], via_names=tuple(via_names),
+                  speed_pct=float(mv.get("speed_pct", 100.0)), accel_pct=float(mv.get("accel_pct", 100.0)),
+                  settle=bool(mv.get("settle", True)))
         try:
             check_leg(leg, robot)
         except UserError as exc:
@@ -378,6 +387,8 @@ def dump_job(job: Job, header: str = "") -> str:
             lines.append(f"via = [{', '.join(_toml_value(v) for v in leg.via_names)}]")
         if leg.actions:
             lines.append(f"after = [{', '.join(_action_toml(a) for a in leg.actions)}]")
+        lines += [f"{k} = {_toml_value(v)}" for k, v, default in (("speed_pct", leg.speed_pct, 100.0),
+                  ("accel_pct", leg.accel_pct, 100.0), ("settle", leg.settle, True)) if v != default]
     return "\n".join(lines) + "\n"
 
 

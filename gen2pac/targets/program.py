@@ -9,6 +9,11 @@ controller executes percentage speeds, not a promise about its timing:
 - ``accel_pct`` / ``decel_pct`` (only where the robot has acceleration limits): the same rule with
   ``|qdd_j| / a_max_j`` over the samples where the joint speeds up (qd * qdd > 0) / slows down;
 - ``time_s``: the planned segment time.
+
+A leg with the programmer's speed below 100 % (Leg.speed_pct / accel_pct, kept by ``gen2pac
+import``) is the planned leg slowed down (:func:`slow_down`): the same path, every time stretched by
+k, so its speeds fall by k and its accelerations by k^2 (as a controller's speed % scales them);
+its motions' "100 %" is the programmer's speed (ProgramLeg.speed_cap_pct).
 """
 
 from __future__ import annotations
@@ -75,9 +80,23 @@ def check_numbering(points: int | None, start_number: int, n_rows: int, max_numb
         )
 
 
-def _segments(robot: Robot, traj: Trajectory, t_pts: np.ndarray) -> list[Segment]:
+def caps(leg) -> tuple[int, int]:
+    """The leg's speed and acceleration at most, whole % of the controller's 100 % (never above the
+    programmer's Leg.speed_pct / accel_pct: rounded down, at least 1)."""
+    return (int(max(1, min(100, math.floor(float(leg.speed_pct) + 1e-9)))),
+            int(max(1, min(100, math.floor(float(leg.accel_pct) + 1e-9)))))
+
+
+def slow_down(leg) -> float:
+    """The factor k >= 1 a leg's planned times are stretched by to stay within its :func:`caps`:
+    speeds scale by 1/k, accelerations by 1/k^2."""
+    v, a = caps(leg)
+    return max(100.0 / v, math.sqrt(100.0 / a))
+
+
+def _segments(robot: Robot, traj: Trajectory, t_pts: np.ndarray, k: float = 1.0) -> list[Segment]:
     """The planned segments between consecutive program points at times ``t_pts`` (see the
-    module docstring); the last one ends in an exact stop."""
+    module docstring), slowed down by ``k`` (:func:`slow_down`); the last one ends in an exact stop."""
     segs = []
     ft, fqd, fqdd = traj.fine_t, traj.fine_qd, traj.fine_qdd
     for i in range(1, len(t_pts)):
@@ -85,16 +104,16 @@ def _segments(robot: Robot, traj: Trajectory, t_pts: np.ndarray) -> list[Segment
         win = (ft >= t_a - 1e-12) & (ft <= t_b + 1e-12)
         if not np.any(win):
             win = np.argmin(np.abs(ft - 0.5 * (t_a + t_b)))[None]
-        v_use = float(np.max(np.abs(fqd[win]) / robot.v_max))
+        v_use = float(np.max(np.abs(fqd[win]) / robot.v_max)) / k
         acc_pct = dec_pct = None
         if robot.a_max is not None:
             qd_w, qdd_w = fqd[win], fqdd[win]
-            use = np.abs(qdd_w) / robot.a_max
+            use = np.abs(qdd_w) / robot.a_max / (k * k)
             up = qd_w * qdd_w > 0
             acc_pct = _pct(float(np.max(np.where(up, use, 0.0))))
             dec_pct = _pct(float(np.max(np.where(~up, use, 0.0))))
         segs.append(Segment(point=i, pass_mode="E" if i == len(t_pts) - 1 else "P", speed_pct=_pct(v_use),
-                            accel_pct=acc_pct, decel_pct=dec_pct, time_s=float(t_b - t_a)))
+                            accel_pct=acc_pct, decel_pct=dec_pct, time_s=float(t_b - t_a) * k))
     return segs
 
 
@@ -144,22 +163,25 @@ def build_program(job: Job, plans: Sequence[Plan], max_number: int | None = None
     for plan in plans:
         traj = plan.trajectory
         q_pts, t_pts, via_pos = _leg_points(job, plan, table)
+        k = slow_down(plan.leg)
         deg = robot.to_controller_deg(q_pts)
         first = 0 if not points else 1  # a leg starts where the previous one stopped
         idx = [len(points) - 1] if points else []
         for i in range(first, len(q_pts)):
             idx.append(len(points))
             points.append(Point(start_number + len(points), tuple(float(x) for x in deg[i]),
-                                tuple(float(x) for x in q_pts[i]), float(t_pts[i])))
+                                tuple(float(x) for x in q_pts[i]), float(t_pts[i]) * k))
         segs = [Segment(idx[s.point], s.pass_mode, s.speed_pct, s.accel_pct, s.decel_pct, s.time_s)
-                for s in _segments(robot.physics_only(), traj, t_pts)]  # % of the controller's 100 %
+                for s in _segments(robot.physics_only(), traj, t_pts, k)]  # % of the controller's 100 %
         path_q, _qd, _qdd = traj.sample(traj.fine_t)
         leg = plan.leg
         names = {0: leg.start_name, len(q_pts) - 1: leg.goal_name}
         names.update({p: n for p, n in zip(via_pos, leg.via_names)})
-        legs.append(ProgramLeg(leg.index, tuple(idx), tuple(segs), float(traj.duration), path_q,
+        cap_v, cap_a = caps(leg)
+        legs.append(ProgramLeg(leg.index, tuple(idx), tuple(segs), float(traj.duration) * k, path_q,
                                via_positions=tuple(via_pos), actions=tuple(leg.actions), payload_kg=leg.payload.mass,
-                               names=tuple(sorted((k, v) for k, v in names.items() if v))))
+                               names=tuple(sorted((p, v) for p, v in names.items() if v)),
+                               speed_cap_pct=cap_v, accel_cap_pct=cap_a, settle=leg.settle))
     kept = limits_summary(job, job.controller_params)
     return Program(
         name=job.name,

@@ -88,7 +88,8 @@ def find_beside(path: Path, name: str, suffix: str) -> Path | None:
 class ReadMotion:
     """A motion as ``import`` carries it over: its target (URDF rad), whether the program stops
     there (``exact``; else it passes), the point's name as written, where it stands, and the index
-    of its row in the program's prediction (``record``)."""
+    of its row in the program's prediction (``record``); ``settle``: whether an exact stop waits for
+    the axes to settle (DENSO ``@E``; ``@0`` ends when the command arrives)."""
 
     q: object
     exact: bool
@@ -98,6 +99,7 @@ class ReadMotion:
     record: int
     note: str = ""
     statement: int = -1  # index of the statement it came from (in the program's statements)
+    settle: bool = True
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,8 @@ import numpy as np
 from gen2pac.errors import UserError
 from gen2pac.targets.source import KEEP_DECLARATION, ReadAction, ReadMotion, ReadSetting, Skipped
 from gen2pac.types import Job, Leg, default_settings
+from gen2pac.targets.program import slow_down
+from gen2pac.workflow.import_speeds import FULL, leg_speed, motion_speeds, speed_notes, with_speeds
 
 _NAME_OK = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 SAME_DEG = 1e-6  # two targets closer than this on every joint are the same point
@@ -38,6 +40,8 @@ class ImportedLeg:
     lines: tuple[int, ...]
     files: tuple[str, ...]
     action_records: tuple[int, ...] = ()
+    records: tuple[int, ...] = ()  # the prediction rows of its motions
+    speed: tuple[float, float] = (100.0, 100.0)  # the programmer's speed and acceleration % (import_speeds)
 
 
 @dataclass
@@ -57,6 +61,7 @@ class Imported:
     notes: list[str] = field(default_factory=list)
     before_first: list[tuple[str, int, str]] = field(default_factory=list)  # actions before the first move
     vias_read: int = 0  # the program's pass points that became via points (before --free-via)
+    full_speed: bool = False  # the new program at 100 % (--full-speed), not at the old program's speeds
 
     @property
     def files(self) -> list[str]:
@@ -127,8 +132,9 @@ def build_legs(steps: list, robot, free_via: bool, notes: list[str], cache: dict
                   vias=tuple(v.q for v in path), via_deg=tuple(names.deg[names.name(v)] for v in path),
                   index=len(legs), start_name=sname, goal_name=gname, via_names=tuple(names.name(v) for v in path))
         motions = [*vias, goal]
+        leg = replace(leg, settle=goal.settle)
         legs.append(ImportedLeg(leg, motions[0].record, goal.record, tuple(m.line for m in motions),
-                                tuple(str(m.file) for m in motions)))
+                                tuple(str(m.file) for m in motions), records=tuple(m.record for m in motions)))
         here, vias, actions = goal, [], []
 
     def same(a, b) -> bool:
@@ -136,7 +142,8 @@ def build_legs(steps: list, robot, free_via: bool, notes: list[str], cache: dict
 
     for st in steps:
         if isinstance(st, ReadSetting):
-            replaced.append((str(st.file), st.line, "the new program sets its own speeds and accelerations"))
+            replaced.append((str(st.file), st.line, "the new program writes each motion's speed and acceleration (the old "
+                             "program's, or 100 % with --full-speed)"))
             continue
         if isinstance(st, ReadAction):
             if st.note:
@@ -214,10 +221,11 @@ def collinear_vias(leg: Leg, tol_deg: float = 1e-3) -> bool:
 def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, targets: tuple[str, ...] = (),
                 free_via: bool = False, name: str | None = None, seed: int = 1, method: str = "timeopt",
                 intervals: int | None = None, skipped_targets: list[str] | None = None,
-                limits: str = "controller", payload: float | None = None) -> Imported:
+                limits: str = "controller", payload: float | None = None, full_speed: bool = False) -> Imported:
     """Read the program at ``path`` into a Job for ``robot`` (module docstring); ``limits``: which
     limits the plan keeps (job.checks.keep_limits); ``payload``: the mass every move carries, kg
-    (``--payload``; a program's payload cannot be read: 0 kg without it, said so in the notes)."""
+    (``--payload``; a program's payload cannot be read: 0 kg without it, said so in the notes);
+    ``full_speed``: the new program at 100 % instead of the old program's speeds (import_speeds.py)."""
     from gen2pac.execution.params import load_params
     from gen2pac.job.checks import check_leg, make_payload
     from gen2pac.targets import resolve_targets
@@ -242,6 +250,12 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
     legs, point_deg, replaced, before_first = build_legs(steps, robot, free_via, notes, cache)
     vias_read = sum(len(il.lines) - 1 for il in legs)  # a move's lines: its pass points and its goal
     notes.append(_payload_note(robot, payload))
+    speeds = motion_speeds(prediction, robot, params)
+    for il in legs:
+        il.speed = leg_speed(speeds, il.records)
+        if not full_speed:
+            il.leg = replace(il.leg, speed_pct=il.speed[0], accel_pct=il.speed[1])
+    notes += speed_notes([il.leg for il in legs], [il.speed for il in legs], full_speed)
     for il in legs:
         if payload is not None:
             il.leg = replace(il.leg, payload=make_payload(payload, None, None))
@@ -274,7 +288,7 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
         prog.files.append(str(jtable))
     skipped = list(getattr(prog, "skipped", []))
     return Imported(job, family, src_target, prog, prediction, legs, skipped, replaced, notes, before_first,
-                    vias_read)
+                    vias_read, full_speed)
 
 
 def read_summary(imp: Imported) -> str:
@@ -401,6 +415,17 @@ def _carry(files: dict, target: str, name: str, placed: dict, legs: int):
     return fam.carry(files, TARGETS[target].folder, name, placed, legs)
 
 
+def _new_times(files: dict[str, bytes], plan: dict, main: str, program: str, job) -> tuple[float, list[float]]:
+    """The new program's predicted cycle and per-move times, read back from ``files`` (per move from
+    plan.json where the program cannot be mapped onto the legs)."""
+    from gen2pac.workflow.plan import job_params
+
+    pred, legs = read_back(files, main, program, job.robot.physics_only(), job_params(job), job.legs)
+    if legs is None:
+        legs = [leg["predicted_s"] for leg in plan["execution"][main]["programs"][program]["legs"]]
+    return pred.cycle_s, legs
+
+
 def read_back(files: dict[str, bytes], target: str, program: str, robot, params, job_legs):
     """The new program of ``target`` as written, read back through the same reader: its
     prediction and per-move times (None where it cannot be mapped onto the legs)."""
@@ -430,7 +455,7 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
     set the times side by side: the folder's files and the comparison (also in plan.json's
     ``import``)."""
     from gen2pac.output.folder import plan_json
-    from gen2pac.workflow.plan import job_params, plan_job, render
+    from gen2pac.workflow.plan import plan_job, render
 
     from gen2pac.targets import TARGETS
     from gen2pac.targets.registry import reader_folders
@@ -450,13 +475,19 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
          and TARGETS[t].folder in readable), None)
     old_legs = leg_times(imp.prediction, [(il.first, il.goal) for il in imp.legs])
     new_total, new_legs, program = None, None, None
+    other_total, other_legs = None, None
     if main is not None:
         program = plan["execution"][main]["program"]
-        pred, new_legs = read_back(files, main, program, job.robot.physics_only(), job_params(job), job.legs)
-        new_total = pred.cycle_s
-        if new_legs is None:
-            pe = plan["execution"][main]["programs"][program]["legs"]
-            new_legs = [leg["predicted_s"] for leg in pe]
+        new_total, new_legs = _new_times(files, plan, main, program, job)
+        other = with_speeds(job.legs, [FULL if not imp.full_speed else il.speed for il in imp.legs])
+        if other != job.legs:  # the same program at the other speeds: what the speed alone buys
+            o_job = replace(job, legs=other)
+            o_files, o_plan = render(o_job, [replace(p, leg=leg) for p, leg in zip(plans, other)])
+            other_total, other_legs = _new_times(o_files, o_plan, main, program, o_job)
+        else:
+            other_total, other_legs = new_total, new_legs
+    same = (other_total, other_legs) if imp.full_speed else (new_total, new_legs)
+    full = (new_total, new_legs) if imp.full_speed else (other_total, other_legs)
     moves = []
     for k, (il, p) in enumerate(zip(imp.legs, plans)):
         leg = il.leg
@@ -465,7 +496,10 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
             "lines": [f"{Path(f).name}:{ln}" for f, ln in zip(il.files, il.lines)],
             "old_predicted_s": round(old_legs[k], 6),
             "new_predicted_s": None if new_legs is None else round(new_legs[k], 6),
-            "planned_s": round(float(p.trajectory.duration), 6),
+            "same_speed_predicted_s": None if same[1] is None else round(same[1][k], 6),
+            "full_speed_predicted_s": None if full[1] is None else round(full[1][k], 6),
+            "speed_pct": il.speed[0], "accel_pct": il.speed[1],
+            "planned_s": round(float(p.trajectory.duration) * slow_down(leg), 6),
             "actions": len(leg.actions),
         })
     for m in moves:
@@ -479,7 +513,10 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
         "moves": moves,
         "total": {"old_predicted_s": round(imp.prediction.cycle_s, 6),
                   "new_predicted_s": None if new_total is None else round(new_total, 6),
+                  "same_speed_predicted_s": None if same[0] is None else round(same[0], 6),
+                  "full_speed_predicted_s": None if full[0] is None else round(full[0], 6),
                   "planned_s": plan["cycle"]["planned_s"]},
+        "full_speed": imp.full_speed,
         "targets": {t: e["predicted_s"] for t, e in plan["execution"].items()},
         "kept": [{"file": s.file, "line": s.line, "text": s.text, "where": pos if isinstance(pos, str) else
                   f"after move {pos[1] + 1}", "note": note} for s, pos, note in kept if s.text not in left],
@@ -499,22 +536,38 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
     return files, comparison
 
 
+def _s(x) -> str:
+    return "-" if x is None else f"{x:.3f}"
+
+
 def table_lines(comparison: dict) -> list[str]:
-    """The before/after table: per move and in total."""
+    """The before/after table, per move and in total: the old program, gen2pac's at the old
+    program's speeds (the motion's gain) and at 100 % (what the speed alone adds), the plan; and
+    the two gains in a line."""
     tgt = comparison["target"] or "-"
-    rows = [f"  {'move':>4}  {'from -> to':<34} {'old s':>8} {'new s':>8} {'planned s':>10}",]
+    full = comparison.get("full_speed", False)
+    rows = [f"  {'move':>4}  {'from -> to':<34} {'old s':>8} {'same %':>8} {'at 100%':>8} {'planned s':>10}"]
     for m in comparison["moves"]:
         via = f" ({len(m['via'])} via)" if m["via"] else ""
         what = f"{m['from']} -> {m['to']}{via}"
-        new = "-" if m["new_predicted_s"] is None else f"{m['new_predicted_s']:.3f}"
-        rows.append(f"  {m['move']:>4}  {what[:34]:<34} {m['old_predicted_s']:8.3f} {new:>8} {m['planned_s']:10.3f}")
+        rows.append(f"  {m['move']:>4}  {what[:34]:<34} {m['old_predicted_s']:8.3f} "
+                    f"{_s(m.get('same_speed_predicted_s')):>8} {_s(m.get('full_speed_predicted_s')):>8} "
+                    f"{m['planned_s']:10.3f}")
     t = comparison["total"]
-    new = "-" if t["new_predicted_s"] is None else f"{t['new_predicted_s']:.3f}"
-    rows.append(f"  {'total':>4}  {'cycle (moves and actions)':<34} {t['old_predicted_s']:8.3f} {new:>8} "
+    rows.append(f"  {'total':>4}  {'cycle (moves and actions)':<34} {t['old_predicted_s']:8.3f} "
+                f"{_s(t.get('same_speed_predicted_s')):>8} {_s(t.get('full_speed_predicted_s')):>8} "
                 f"{t['planned_s']:10.3f}")
-    rows.insert(0, f"  old: the program read, new: gen2pac's {comparison['program'] or ''} ({tgt}), both predicted by "
-                   f"gen2pac's virtual controller ({'ESTIMATED' if comparison['parameters_estimated'] else 'given'} "
-                   f"parameters); planned: the {comparison.get('planned_limits', 'physics model')}")
+    rows[:0] = [f"  old: the program read; same %: gen2pac's {comparison['program'] or ''} ({tgt}) at the old program's "
+                f"speeds{'' if full else ' (written)'}; at 100%: the same at 100 % speed"
+                f"{' (written, --full-speed)' if full else ' (--full-speed)'}",
+                f"  all predicted by gen2pac's virtual controller ({'ESTIMATED' if comparison['parameters_estimated'] else 'given'} "
+                f"parameters); planned: the {comparison.get('planned_limits', 'physics model')}"
+                f"{' at 100 %' if full else ' at the speeds written'}"]
+    old, same, fast = (None if x is None else round(x, 3) for x in
+                       (t["old_predicted_s"], t.get("same_speed_predicted_s"), t.get("full_speed_predicted_s")))
+    if same is not None and fast is not None:
+        rows.append(f"  saved (predicted): {old - same:.3f} s by the new motion at the old program's speeds, "
+                    f"{same - fast:.3f} s more by the speed alone (100 %)")
     return rows
 
 

@@ -235,3 +235,44 @@ def load_job_text(text: str):
         p = Path(d) / "job.toml"
         p.write_text(text)
         return load_job(p)[0]
+
+
+def test_the_programmers_speeds_and_stops_are_read_into_the_job(vs):
+    """SPEED 50 (its acceleration 25 %, DENSO's square rule), S=20 on a move, @0 at a stop: each
+    move keeps the slowest speed of its motions and its stop; --full-speed drops the speeds only."""
+    imp = read_import(PROGS / "denso" / "SLOWP.pac", vs)
+    assert [(leg.speed_pct, leg.accel_pct, leg.settle) for leg in imp.job.legs] == [(50.0, 25.0, False),
+                                                                                     (20.0, 4.0, True)]
+    assert any("keeps the old program's speeds" in n and "--full-speed" in n for n in imp.notes)
+    fast = read_import(PROGS / "denso" / "SLOWP.pac", vs, full_speed=True)
+    assert [(leg.speed_pct, leg.accel_pct, leg.settle) for leg in fast.job.legs] == [(100.0, 100.0, False),
+                                                                                      (100.0, 100.0, True)]
+    assert [il.speed for il in fast.legs] == [(50.0, 25.0), (20.0, 4.0)]
+    back = load_job_text(dump_job(imp.job))
+    assert [(leg.speed_pct, leg.accel_pct, leg.settle) for leg in back.legs] == [(50.0, 25.0, False),
+                                                                                 (20.0, 4.0, True)]
+    kuka = read_import(PROGS / "kuka" / "PALLET.src", load_robot(name="kr6r900"))
+    assert kuka.job.legs[0].speed_pct == 50.0  # Vel=50 % (BAS #PTP_PARAMS, 50) on XP2
+    assert [leg.speed_pct for leg in kuka.job.legs[1:]] == [100.0, 100.0]
+
+
+@pytest.mark.slow
+def test_the_new_program_keeps_the_speeds_and_the_table_splits_the_gain(vs):
+    imp = read_import(PROGS / "denso" / "SLOWP.pac", vs, intervals=4)
+    files, c = run_import(imp, jobs=1)
+    moves = [ln.split("'")[0].strip() for ln in files["denso-rc7/SLOWP.pac"].decode("ascii").splitlines()
+             if ln.strip().startswith("MOVE")][1:]
+    assert moves and all(m.endswith(("S=50", "S=20")) or "S=" in m and int(m.split("S=")[1]) <= 50 for m in moves)
+    assert moves[-1].endswith("S=20") and any(m.startswith("MOVE P, @0 ") for m in moves)
+    t = c["total"]
+    assert t["new_predicted_s"] == t["same_speed_predicted_s"] > t["full_speed_predicted_s"] + 1.0
+    # the plan slowed down to the programmer's 20 %: speeds by 5, times by 5
+    assert c["moves"][1]["planned_s"] > 4 * c["moves"][1]["full_speed_predicted_s"]
+    from gen2pac.workflow.importer import table_lines
+
+    assert any(r.strip().startswith("saved (predicted):") and "by the speed alone" in r for r in table_lines(c))
+    fast = read_import(PROGS / "denso" / "SLOWP.pac", vs, intervals=4, full_speed=True)
+    files2, c2 = run_import(fast, jobs=1)
+    assert "S=100" in files2["denso-rc7/SLOWP.pac"].decode("ascii") and c2["full_speed"]
+    assert c2["total"]["new_predicted_s"] == pytest.approx(t["full_speed_predicted_s"], abs=1e-6)
+    assert c2["total"]["same_speed_predicted_s"] == pytest.approx(t["new_predicted_s"], abs=1e-6)

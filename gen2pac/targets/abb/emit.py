@@ -35,9 +35,12 @@ def targets_table(program) -> dict[str, tuple[float, ...]]:
 
 def leg_moves(program, leg, cand: Candidate) -> list[RapidMove]:
     r"""The candidate's moves for ``leg`` (after its start): naive = vmax, its via points in zone
-    ABB_PASS_ZONE, fine at the goal; else timed (\T) moves in zones, fine at the goal."""
+    ABB_PASS_ZONE, fine at the goal; else timed (\T) moves in zones, fine at the goal. A leg kept
+    at the programmer's speed (ProgramLeg.speed_cap_pct / accel_cap_pct below 100; speed data limit
+    the TCP, not the axes' %) is timed in every candidate, the naive one too: its \T times are the
+    plan slowed down to that speed."""
     names = [target_name(program, leg.points[k]) for k in cand.nodes]
-    if cand.naive:
+    if cand.naive and (leg.speed_cap_pct, leg.accel_cap_pct) == (100, 100):
         return [RapidMove(n.upper(), ABB_NAIVE_SPEED.upper(), None, "fine" if i == len(names) - 1 else ABB_PASS_ZONE)
                 for i, n in enumerate(names) if i > 0]
     out = []

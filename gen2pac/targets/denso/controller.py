@@ -150,7 +150,8 @@ def steps_q0(steps) -> np.ndarray:
 
 def import_steps(prog: PacProgram, robot) -> list:
     """The program as ``import`` reads it (targets.source.ReadMotion / ReadAction / ReadSetting):
-    ``@P`` passes, every other pass mode stops (``@0``: the command stops at the point)."""
+    ``@P`` passes, every other pass mode stops (``@0``: the command stops at the point, without
+    the encoder check: ``settle`` False)."""
     from gen2pac.targets.source import ReadAction, ReadMotion, ReadSetting
     from gen2pac.types import Action
 
@@ -173,6 +174,7 @@ def import_steps(prog: PacProgram, robot) -> list:
                     note = f"its timeout of {st.ms:g} ms is not carried over"
             out.append(ReadAction(act, st.line, st.file, rec, note, i))
         else:
-            out.append(ReadMotion(next(targets), st.mode != "P", st.label, st.line, st.file, rec, statement=i))
+            out.append(ReadMotion(next(targets), st.mode != "P", st.label, st.line, st.file, rec, statement=i,
+                                  settle=st.mode != "0"))
         rec += 1
     return out

@@ -39,22 +39,27 @@ def points_table(program, decimals: int = 3) -> dict[int, tuple[float, ...]]:
 
 
 def _speed(program, leg, nodes: tuple[int, ...], i: int, rule: str) -> int:
-    if rule == "100":
-        return 100
+    if rule == "100":  # the leg's 100 %: the programmer's speed where gen2pac import kept it
+        return int(leg.speed_cap_pct)
     segs = leg.segments[nodes[i - 1]: nodes[i]]
-    return max(s.speed_pct for s in segs)
+    return min(int(leg.speed_cap_pct), max(s.speed_pct for s in segs))
 
 
 def leg_moves(program, leg, cand: Candidate) -> list[PacMove]:
-    """The candidate's MOVE statements for ``leg`` (after its start), ``@E`` at the goal; the naive
-    program passes its via points with ``@P``."""
+    """The candidate's MOVE statements for ``leg`` (after its start), ``@E`` at the goal (``@0``
+    where the leg's stop does not settle, ProgramLeg.settle); the naive program passes its via
+    points with ``@P``. A motion whose speed implies more acceleration than the leg's cap (S= sets
+    it to S^2 / 100 %) carries ``ACCEL=`` / ``DECEL=`` at the cap."""
     nums = [program.points[leg.points[k]].number for k in cand.nodes]
     mode = "P" if cand.naive else cand.variant.get("mode", "P")
     rule = cand.variant.get("speed", "100")
+    stop = "E" if leg.settle else "0"
     out = []
     for i in range(1, len(nums)):
         last = i == len(nums) - 1
-        out.append(PacMove("E" if last else mode, nums[i], _speed(program, leg, cand.nodes, i, rule)))
+        s = _speed(program, leg, cand.nodes, i, rule)
+        acc = None if s * s / 100.0 <= leg.accel_cap_pct else int(leg.accel_cap_pct)
+        out.append(PacMove(stop if last else mode, nums[i], s, acc, acc))
     return out
 
 
@@ -175,6 +180,7 @@ def _body(choice: ProgramChoice) -> list[dict]:
             comment = "to the start point, exact stop" if k == 0 else \
                 times + (", goal: exact stop" if k == last_move else (", exact stop" if st.mode == "E" else ""))
             body.append({"kind": "move", "mode": st.mode, "num": str(st.number), "speed": str(st.speed),
+                         "accel": "" if st.accel is None else str(st.accel),
                          "comment": comment})
         elif st.kind == "DELAY":
             body.append({"kind": "delay", "ms": fmt(st.ms, 0), "comment": times})

@@ -74,7 +74,12 @@ def _planned(leg, nodes, i) -> tuple[int, int]:
     segs = leg.segments[nodes[i - 1]: nodes[i]]
     vel = max(s.speed_pct for s in segs)
     accs = [x for s in segs for x in (s.accel_pct, s.decel_pct) if x is not None]
-    return vel, (max(accs) if accs else 100)
+    return min(vel, int(leg.speed_cap_pct)), min(max(accs) if accs else 100, int(leg.accel_cap_pct))
+
+
+def _caps(leg) -> tuple[int, int]:
+    """The leg's 100 %: the programmer's $VEL_AXIS / $ACC_AXIS where gen2pac import kept them."""
+    return int(leg.speed_cap_pct), int(leg.accel_cap_pct)
 
 
 def ptp_moves(program, leg, cand: Candidate) -> list:
@@ -83,7 +88,7 @@ def ptp_moves(program, leg, cand: Candidate) -> list:
     names = [point_name(program, leg.points[k]) for k in cand.nodes]
     out = []
     for i in range(1, len(names)):
-        vel, acc = (100, 100) if cand.variant.get("speed", "100") == "100" else _planned(leg, cand.nodes, i)
+        vel, acc = _caps(leg) if cand.variant.get("speed", "100") == "100" else _planned(leg, cand.nodes, i)
         out += _axes(vel, acc)
         out.append(KrlPtp(names[i], None if i == len(names) - 1 else "C_PTP"))
     return out
@@ -140,8 +145,12 @@ def _choose_one(program, options: EmitOptions, spline: bool) -> ProgramChoice:
     def source(stmts) -> KrlProgram:
         return KrlProgram(name=name, points=table, statements=list(stmts))
 
-    def leg_stmts(leg, cand):
-        return [spline_block(program, leg, cand)] if spline else ptp_moves(program, leg, cand)
+    capped = any(_caps(leg) != (100, 100) for leg in program.legs)
+
+    def leg_stmts(leg, cand):  # a spline block moves at the $VEL_AXIS / $ACC_AXIS before it
+        if not spline:
+            return ptp_moves(program, leg, cand)
+        return (_axes(*_caps(leg)) if capped else []) + [spline_block(program, leg, cand)]
 
     legs = []
     for leg in program.legs:

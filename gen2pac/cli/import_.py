@@ -69,7 +69,8 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
     from gen2pac.output.folder import check_destination, write_folder
     from gen2pac.planning.runner import total_units
     from gen2pac.targets.source import skipped_summary
-    from gen2pac.workflow.importer import read_import, read_summary, run_import, table_lines
+    from gen2pac.workflow.import_report import table_lines
+    from gen2pac.workflow.importer import read_import, read_summary, run_import
 
     out_path = Path(out)
     check_destination(out_path, force)

@@ -268,7 +268,7 @@ def test_the_new_program_keeps_the_speeds_and_the_table_splits_the_gain(vs):
     assert t["new_predicted_s"] == t["same_speed_predicted_s"] > t["full_speed_predicted_s"] + 1.0
     # the plan slowed down to the programmer's 20 %: speeds by 5, times by 5
     assert c["moves"][1]["planned_s"] > 4 * c["moves"][1]["full_speed_predicted_s"]
-    from gen2pac.workflow.importer import table_lines
+    from gen2pac.workflow.import_report import table_lines
 
     assert any(r.strip().startswith("saved (predicted):") and "by the speed alone" in r for r in table_lines(c))
     fast = read_import(PROGS / "denso" / "SLOWP.pac", vs, intervals=4, full_speed=True)

@@ -59,7 +59,8 @@ class Imported:
     skipped: list[Skipped]
     replaced: list[tuple[str, int, str]]
     notes: list[str] = field(default_factory=list)
-    before_first: list[tuple[str, int, str]] = field(default_factory=list)  # actions before the first move
+    # actions before the first move: (file, line, text, whether after the first motion)
+    before_first: list[tuple[str, int, str, bool]] = field(default_factory=list)
     vias_read: int = 0  # the program's pass points that became via points (before --free-via)
     full_speed: bool = False  # the new program at 100 % (--full-speed), not at the old program's speeds
 
@@ -149,7 +150,7 @@ def build_legs(steps: list, robot, free_via: bool, notes: list[str], cache: dict
             if st.note:
                 notes.append(f"{_where(st)}: {_line_text(st.file, st.line, cache)!r}: {st.note}")
             if start is None:
-                before_first.append((str(st.file), st.line, _line_text(st.file, st.line, cache)))
+                before_first.append((str(st.file), st.line, _line_text(st.file, st.line, cache), False))
                 continue
             if vias:  # a job's actions follow an exact stop
                 last = vias.pop()
@@ -157,8 +158,8 @@ def build_legs(steps: list, robot, free_via: bool, notes: list[str], cache: dict
                              f"{_line_text(st.file, st.line, cache)!r} becomes an exact stop (a job's actions follow "
                              "a move's exact stop)")
                 close(replace(last, exact=True))
-            if not legs:
-                before_first.append((str(st.file), st.line, _line_text(st.file, st.line, cache)))
+            if not legs:  # between the first motion (the start) and the first move: after the start
+                before_first.append((str(st.file), st.line, _line_text(st.file, st.line, cache), True))
                 continue
             legs[-1].leg = replace(legs[-1].leg, actions=legs[-1].leg.actions + (st.action,))
             legs[-1].action_records += (st.record,)
@@ -375,6 +376,7 @@ def placements(imp: Imported, steps: list) -> tuple[dict, list[tuple[Skipped, ob
     see targets/<family>/keep.py), the kept lines with their position and a note, and the lines
     not carried over with why."""
     counted = [s.statement for s in steps if isinstance(s, (ReadMotion, ReadAction))]
+    start = next(s.record for s in steps if isinstance(s, ReadMotion))  # the first motion: the start point
     placed: dict = {}
     kept, not_kept = [], []
     for s in imp.skipped:
@@ -387,8 +389,10 @@ def placements(imp: Imported, steps: list) -> tuple[dict, list[tuple[Skipped, ob
                    else "top" if s.after < 0 else "decl")
         else:
             r = sum(1 for i in counted if i < s.after)
-            if r <= 1:
+            if r <= start:
                 pos = "before"
+            elif r - 1 < imp.legs[0].first:  # after the start motion, before the first move
+                pos = "start"
             else:
                 k = max(i for i, il in enumerate(imp.legs) if il.first <= r - 1)
                 pos = ("after", k)
@@ -396,10 +400,12 @@ def placements(imp: Imported, steps: list) -> tuple[dict, list[tuple[Skipped, ob
                     note = f"moved from inside move {k + 1} to after its exact stop at {imp.legs[k].leg.goal_name}"
         placed.setdefault(pos, []).append(s.text)
         kept.append((s, pos, note))
-    for file, line, text in imp.before_first:
-        placed.setdefault("before", []).append(text)
-        kept.append((Skipped(file, line, text, "I/O before the first move"), "before",
-                     "an action before the first move: kept before the move to the start point"))
+    for file, line, text, after_start in imp.before_first:
+        pos = "start" if after_start else "before"
+        placed.setdefault(pos, []).append(text)
+        kept.append((Skipped(file, line, text, "I/O before the first move"), pos,
+                     "an action before the first move: kept " + ("after" if after_start else "before")
+                     + " the move to the start point"))
     return placed, kept, not_kept
 
 
@@ -518,8 +524,8 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
                   "planned_s": plan["cycle"]["planned_s"]},
         "full_speed": imp.full_speed,
         "targets": {t: e["predicted_s"] for t, e in plan["execution"].items()},
-        "kept": [{"file": s.file, "line": s.line, "text": s.text, "where": pos if isinstance(pos, str) else
-                  f"after move {pos[1] + 1}", "note": note} for s, pos, note in kept if s.text not in left],
+        "kept": [{"file": s.file, "line": s.line, "text": s.text, "where": "after the start point" if pos == "start"
+                  else pos if isinstance(pos, str) else f"after move {pos[1] + 1}", "note": note} for s, pos, note in kept if s.text not in left],
         "not_carried_over": [{"file": s.file, "line": s.line, "text": s.text, "why": why} for s, why in not_kept]
         + [{"file": f, "line": ln, "text": _line_text(f, ln, {}), "why": why} for f, ln, why in imp.replaced]
         + [{"file": s.file, "line": s.line, "text": s.text,

@@ -276,3 +276,25 @@ def test_the_new_program_keeps_the_speeds_and_the_table_splits_the_gain(vs):
     assert "S=100" in files2["denso-rc7/SLOWP.pac"].decode("ascii") and c2["full_speed"]
     assert c2["total"]["new_predicted_s"] == pytest.approx(t["full_speed_predicted_s"], abs=1e-6)
     assert c2["total"]["same_speed_predicted_s"] == pytest.approx(t["new_predicted_s"], abs=1e-6)
+
+
+@pytest.mark.slow
+def test_io_after_the_first_motion_stays_after_the_move_to_the_start(tmp_path):
+    """$OUT / WAIT between the first motion (HOME, the start) and the first move stay after the
+    new program's move to the start point, in both KRL programs: not before it."""
+    imp = read_import(PROGS / "kuka" / "GATE.src", load_robot(name="kr6r900"), intervals=4)
+    files, c = run_import(imp, jobs=1)
+    for name in ("GATE.src", "GATE_S.src"):
+        lines = [ln.strip() for ln in files[f"kuka-krc4/{name}"].decode("ascii").splitlines()]
+        motions = [i for i, ln in enumerate(lines) if ln.startswith(("PTP ", "SPTP ", "PTP_SPLINE"))]
+        out, wait, off = lines.index("$OUT[3]=TRUE"), lines.index("WAIT FOR $IN[4]"), lines.index("$OUT[3] = FALSE")
+        assert motions[0] < out < wait < motions[1] < off, name
+    assert [k["where"] for k in c["kept"] if "$OUT[3]=TRUE" in k["text"] or "$IN[4]" in k["text"]] == \
+        ["after the start point"] * 2
+    (tmp_path / "GATED.pac").write_text("PROGRAM GATED\n  J1 = (0, 0, 90, 0, 90, 0)\n  J2 = (30, 10, 90, 0, 60, 0)\n"
+                                        "  MOVE P, @E J1\n  SET IO[3]\n  MOVE P, @E J2\n  RESET IO[3]\n"
+                                        "  MOVE P, @E J1\nEND\n")
+    files, _c = run_import(read_import(tmp_path / "GATED.pac", load_robot(name="vs6556g"), intervals=4), jobs=1)
+    lines = [ln.split("'")[0].strip() for ln in files["denso-rc7/GATED.pac"].decode("ascii").splitlines()]
+    motions = [i for i, ln in enumerate(lines) if ln.startswith("MOVE")]
+    assert motions[0] < lines.index("SET IO[3]") < motions[1] < lines.index("RESET IO[3]") < motions[2]

@@ -1,7 +1,8 @@
 """Carry lines of an old RAPID module over into gen2pac's new one (``gen2pac import``): where in
 the emitted module (templates/abb-irc5/module.mod.j2) each kind of line goes. Positions: "top" /
 "decl" (the module's declarations: before ``PROC main()``), "routines" (routines main does not run:
-after main's ``ENDPROC``), "before" (before the move to the start point), ("after", k) (after
+after main's ``ENDPROC``), "before" (before the move to the start point), "start" (after it: what the old program did after its
+first motion), ("after", k) (after
 move k's actions: before the comment of move k + 2, or before main's ``ENDPROC``)."""
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ def carry(files: dict[str, bytes], folder: str, name: str, placed: dict, legs: i
             new = insert_lines(text, "\n", r"^\s*ENDPROC", ok, "    ", after=True)
         elif pos == "before":
             new = insert_lines(text, "\n", r"! to the start point", ok, "        ")
+        elif pos == "start":
+            new = insert_lines(text, "\n", r"^\s*MoveAbsJ\s", ok, "        ", after=True)
         else:
             k = pos[1]
             new = insert_lines(text, "\n", rf"^\s*! move {k + 2}:", ok, "        ") if k + 1 < legs else None

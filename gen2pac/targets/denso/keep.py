@@ -2,7 +2,8 @@
 where in the emitted program (templates/denso-rc7/motion.pac.j2, denso-rc8/motion.pcs.j2) each
 kind of line goes. Positions: "top" (``#INCLUDE`` and declarations outside the program: after
 the title line), "decl" (declarations inside it: after ``PROGRAM`` / ``Sub Main``), "before"
-(before the move to the start point), ("after", k) (after move k's actions: before the comment of
+(before the move to the start point), "start" (after it: what the old program did after its first
+motion, before the first move), ("after", k) (after move k's actions: before the comment of
 move k + 2, or before ``GIVEARM`` after the last move)."""
 
 from __future__ import annotations
@@ -31,6 +32,8 @@ def carry(files: dict[str, bytes], folder: str, name: str, placed: dict, legs: i
             new = insert_lines(text, "\r\n", r"^Sub Main\b" if rc8 else r"^PROGRAM\s", ok, "  ", after=True)
         elif pos == "before":
             new = insert_lines(text, "\r\n", r"to the start point", ok, "  ")
+        elif pos == "start":
+            new = insert_lines(text, "\r\n", r"to the start point", ok, "  ", after=True)
         else:
             k = pos[1]
             new = insert_lines(text, "\r\n", rf"^\s*' move {k + 2}:", ok, "  ") if k + 1 < legs else None

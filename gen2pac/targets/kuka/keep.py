@@ -2,6 +2,7 @@
 the emitted ``.src`` / ``.dat`` (templates/kuka-krc4) each kind of line goes, in both the PTP and
 the spline program. Positions: "decl" (the .src's declarations: after ``DEF``), "dat" (the .dat's:
 before ``ENDDAT``), "before" (before the move to the start point, after ``BAS(#INITMOV,0)``),
+"start" (after the move to the start point: what the old program did after its first motion),
 ("after", k) (after move k's actions: before the comment of move k + 2, or before ``END``)."""
 
 from __future__ import annotations
@@ -34,6 +35,8 @@ def carry(files: dict[str, bytes], folder: str, name: str, placed: dict, legs: i
                     new = insert_lines(text, "\r\n", r"^DEF\s", ok, "", after=True)
                 elif pos == "before":
                     new = insert_lines(text, "\r\n", r"^; to the start point", ok, "")
+                elif pos == "start":
+                    new = insert_lines(text, "\r\n", r"^PTP ", ok, "", after=True)
                 else:
                     k = pos[1]
                     new = insert_lines(text, "\r\n", rf"^; move {k + 2}:", ok, "") if k + 1 < legs else None

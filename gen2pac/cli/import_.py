@@ -105,6 +105,7 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
         files, comparison = run_import(imp, jobs=jobs)
     job_text = None
     if job_path is not None:
+        job = imp.job  # with the J-table numbers the import chose
         job_text = dump_job(job, f"the job gen2pac import read from {', '.join(imp.files)}\n"
                                  f"edit it and plan again: gen2pac plan --job {job_path.name} --out DIR")
     write_folder(out_path, files, force)

@@ -375,8 +375,10 @@ def dump_job(job: Job, header: str = "") -> str:
     planner += [] if job.limits_mode == "controller" else [f"limits = {_toml_value(job.limits_mode)}"]
     if planner:
         lines += ["", "[planner]", *planner]
-    if not job.path_program:
-        lines += ["", "[program]", "path_program = false"]
+    program = [] if job.start_index == 10 else [f"start_index = {job.start_index}"]
+    program += [] if job.path_program else ["path_program = false"]
+    if program:
+        lines += ["", "[program]", *program]
     carried = 0.0
     for leg in job.legs:
         lines += ["", "[[moves]]", f"to = {_toml_value(leg.goal_name)}"]

@@ -94,6 +94,17 @@ def slow_down(leg) -> float:
     return max(100.0 / v, math.sqrt(100.0 / a))
 
 
+def free_start(used, rows: int, max_number: int, preferred: int) -> int | None:
+    """The first number of ``rows`` consecutive J variables up to ``max_number`` none of which is in
+    ``used`` (the numbers an old program uses): ``preferred`` if its range is free, else the lowest
+    free one from ``preferred`` on, else the lowest from 0; None if no range is free."""
+    used = set(used)
+    for s in [preferred, *range(preferred + 1, max_number - rows + 2), *range(0, min(preferred, max_number - rows + 2))]:
+        if s >= 0 and s + rows - 1 <= max_number and not used.intersection(range(s, s + rows)):
+            return s
+    return None
+
+
 def _segments(robot: Robot, traj: Trajectory, t_pts: np.ndarray, k: float = 1.0) -> list[Segment]:
     """The planned segments between consecutive program points at times ``t_pts`` (see the
     module docstring), slowed down by ``k`` (:func:`slow_down`); the last one ends in an exact stop."""

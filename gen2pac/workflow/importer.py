@@ -421,6 +421,40 @@ def _carry(files: dict, target: str, name: str, placed: dict, legs: int):
     return fam.carry(files, TARGETS[target].folder, name, placed, legs)
 
 
+def used_numbers(program) -> set[int]:
+    """The point variable numbers an old program uses (its J variables: assigned, in its J-table
+    program or moved to), which a new program must not overwrite."""
+    return {int(k) for k in (getattr(program, "points", None) or {}) if isinstance(k, int)}
+
+
+def _numbered(imp: Imported, plans) -> Job:
+    """The job with its first J-table number moved past the numbers the old program uses, for
+    targets whose points are numbered controller variables (DENSO J: global, shared by every
+    program on the controller); says which numbers in the notes (import-report.txt)."""
+    from gen2pac.targets import TARGETS
+    from gen2pac.targets.program import free_start, table_size
+
+    job = imp.job
+    tops = [TARGETS[t].max_point_number for t in job.targets if TARGETS[t].max_point_number is not None]
+    used = used_numbers(imp.program)
+    if not tops or not used:
+        return job
+    top = min(tops)
+    nodes = table_size(job.points, [len(p.trajectory.node_q) for p in plans])
+    ways = table_size(None, [len(p.nodes.via_index) + 2 for p in plans])
+    mine = f"J{min(used)}..J{max(used)}" if len(used) > 1 else f"J{min(used)}"
+    for rows in (nodes, ways):
+        s = free_start(used, rows, top, job.start_index)
+        if s is not None:
+            imp.notes.append(f"note: the new J-table is J{s}..J{s + rows - 1}, numbers the old program does not use "
+                             f"(it uses {mine}; J variables are the controller's, shared by its programs: others may "
+                             "use more)")
+            return replace(job, start_index=s)
+    imp.notes.append(f"note: no {nodes} J variables up to J{top} are free of the old program's ({mine}): the new "
+                     f"J-table J{job.start_index}.. overwrites some of them; run the new program on its own")
+    return job
+
+
 def _new_times(files: dict[str, bytes], plan: dict, main: str, program: str, job) -> tuple[float, list[float]]:
     """The new program's predicted cycle and per-move times, read back from ``files`` (per move from
     plan.json where the program cannot be mapped onto the legs)."""
@@ -468,6 +502,7 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
 
     job = imp.job
     plans = plan_job(job, progress=progress, jobs=jobs)
+    job = imp.job = _numbered(imp, plans)
     files, plan = render(job, plans)
     steps = family_steps(imp.family, imp.program, job.robot.physics_only())
     placed, kept, not_kept = placements(imp, steps)

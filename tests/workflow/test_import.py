@@ -298,3 +298,20 @@ def test_io_after_the_first_motion_stays_after_the_move_to_the_start(tmp_path):
     lines = [ln.split("'")[0].strip() for ln in files["denso-rc7/GATED.pac"].decode("ascii").splitlines()]
     motions = [i for i, ln in enumerate(lines) if ln.startswith("MOVE")]
     assert motions[0] < lines.index("SET IO[3]") < motions[1] < lines.index("RESET IO[3]") < motions[2]
+
+
+@pytest.mark.slow
+def test_the_new_denso_jtable_leaves_the_old_programs_j_variables_alone(vs, tmp_path):
+    """The old program uses J10..J12 (global J variables): the new J-table starts after them, not
+    at J10, and import-report.txt says which numbers it took."""
+    (tmp_path / "OWNJ.pac").write_text("PROGRAM OWNJ\n  J10 = (0, 0, 90, 0, 90, 0)\n  J11 = (30, 10, 90, 0, 60, 0)\n"
+                                       "  J12 = (0, 0, 0, 0, 0, 0)\n  MOVE P, @E J10\n  MOVE P, @E J11\n"
+                                       "  MOVE P, @E J10\nEND\n")
+    imp = read_import(tmp_path / "OWNJ.pac", vs, intervals=4)
+    files, c = run_import(imp, jobs=1)
+    jt = files["denso-rc7/OWNJ_JT.pac"].decode("ascii")
+    assigned = sorted(int(ln.split("=")[0].strip()[1:]) for ln in jt.splitlines() if ln.strip().startswith("J"))
+    assert assigned[0] == 13 and not {10, 11, 12} & set(assigned)
+    report = files["import-report.txt"].decode("ascii")
+    assert f"the new J-table is J13..J{assigned[-1]}" in report and "it uses J10..J12" in report
+    assert imp.job.start_index == 13 and "start_index = 13" in dump_job(imp.job)

@@ -23,6 +23,7 @@ from gen2pac.errors import UserError
 from gen2pac.targets.source import KEEP_DECLARATION, ReadAction, ReadMotion, ReadSetting, Skipped
 from gen2pac.types import Job, Leg, default_settings
 from gen2pac.targets.program import slow_down
+from gen2pac.workflow.import_vias import many_vias_warning
 from gen2pac.workflow.import_speeds import FULL, leg_speed, motion_speeds, speed_notes, with_speeds
 
 _NAME_OK = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -264,6 +265,9 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
             check_leg(il.leg, robot)
         except UserError as exc:
             raise UserError(f"{il.files[-1]}:{il.lines[-1]}: {exc}") from None
+    warn = many_vias_warning([il.leg for il in legs], free_via)
+    if warn:
+        notes.append(warn)
     tgts = resolve_targets(tuple(targets), src_target, robot, skipped_targets)
     job_name = name or getattr(prog, "name", None) or path.stem
     if name is None:

@@ -315,3 +315,21 @@ def test_the_new_denso_jtable_leaves_the_old_programs_j_variables_alone(vs, tmp_
     report = files["import-report.txt"].decode("ascii")
     assert f"the new J-table is J13..J{assigned[-1]}" in report and "it uses J10..J12" in report
     assert imp.job.start_index == 13 and "start_index = 13" in dump_job(imp.job)
+
+
+def test_a_move_with_very_many_via_points_is_warned_about_with_an_estimate(vs, tmp_path):
+    """Before planning a move through hundreds of pass points: one warning with the estimated
+    planning time (bench/import_vias.py's measurements) and --free-via; none for Fig. 29's 9."""
+    from gen2pac.workflow.import_vias import plan_estimate_s
+
+    n = 300
+    pts = "".join(f"  J{k} = ({-60 + 120 * k / (n + 1):.3f}, {10 * (k % 2)}, 90, 0, 60, 0)\n" for k in range(n + 2))
+    moves = "  MOVE P, @E J0\n" + "".join(f"  MOVE P, @P J{k}\n" for k in range(1, n + 1)) + f"  MOVE P, @E J{n + 1}\n"
+    (tmp_path / "LONG.pac").write_text(f"PROGRAM LONG\n{pts}{moves}END\n")
+    imp = read_import(tmp_path / "LONG.pac", vs)
+    (warn,) = [x for x in imp.notes if x.startswith("warning:") and "via points" in x]
+    assert f"has {n} via points" in warn and "--free-via" in warn and "planning takes about" in warn
+    assert plan_estimate_s(40) == pytest.approx(446, rel=0.35) and plan_estimate_s(10) == pytest.approx(19.1, rel=0.35)
+    assert not [x for x in read_import(tmp_path / "LONG.pac", vs, free_via=True).notes if x.startswith("warning:")]
+    fig = read_import(FIG29 / "MOTION.pac", vs, jtable=FIG29 / "JTABLE.pac")
+    assert not [x for x in fig.notes if x.startswith("warning:")]

@@ -6,7 +6,7 @@ import's default intervals (about 40 a move, at least 4 per segment). Prints N, 
 the plan and the time per via point, as a markdown table; the fit (seconds = a + b N) is what
 ``gen2pac import`` uses for its warning (workflow/import_vias.py).
 
-    python bench/import_vias.py              # N = 10, 20, 40, 80, 160; about 2 min on an idle core
+    python bench/import_vias.py              # N = 10, 20, 40: about 9 min on a loaded 2-core machine
     python bench/import_vias.py --vias 10,20
 """
 
@@ -38,7 +38,7 @@ def chain_program(n: int) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--vias", default="10,20,40,80,160")
+    ap.add_argument("--vias", default="10,20,40")
     ap.add_argument("--robot", default="vs6556g")
     args = ap.parse_args()
     from gen2pac.model.robot import load_robot
@@ -48,7 +48,7 @@ def main() -> None:
     robot = load_robot(name=args.robot)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for n in (int(x) for x in args.vias.split(",")):
+        for n in (int(x) for x in args.vias.split(",")):  # 10,20,40: 19, 60, 446 s (2026-12-23, loaded)
             path = Path(tmp) / "CHAIN.pac"
             path.write_text(chain_program(n))
             imp = read_import(path, robot)

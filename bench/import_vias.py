@@ -3,7 +3,8 @@
 A DENSO program of one move through N pass points (``MOVE P, @P`` on an arc of J1 and J2, not on
 the straight joint-space line), read by ``gen2pac import`` and planned on one process with the
 import's default intervals (about 40 a move, at least 4 per segment). Prints N, the wall time of
-the plan and the time per via point, as a markdown table; the fit (seconds = a + b N) is what
+the plan and the time per via point, as a markdown table; the power law fitted to them
+(seconds = c N^p, least squares on the logarithms) is what
 ``gen2pac import`` uses for its warning (workflow/import_vias.py).
 
     python bench/import_vias.py              # N = 10, 20, 40: about 9 min on a loaded 2-core machine
@@ -48,7 +49,7 @@ def main() -> None:
     robot = load_robot(name=args.robot)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for n in (int(x) for x in args.vias.split(",")):  # 10,20,40: 19, 60, 446 s (2026-12-23, loaded)
+        for n in (int(x) for x in args.vias.split(",")):
             path = Path(tmp) / "CHAIN.pac"
             path.write_text(chain_program(n))
             imp = read_import(path, robot)
@@ -57,11 +58,11 @@ def main() -> None:
             rows.append((n, imp.job.settings.intervals, time.perf_counter() - t0))
             print(f"  N = {n}: {rows[-1][2]:.1f} s", flush=True)
     n, s = np.array([r[0] for r in rows], float), np.array([r[2] for r in rows])
-    b, a = np.polyfit(n, s, 1)
+    p, log_c = np.polyfit(np.log(n), np.log(s), 1)
     print("\n| via points | intervals per segment | plan, s | s per via |\n|---:|---:|---:|---:|")
     for (k, iv, t) in rows:
         print(f"| {k} | {iv} | {t:.1f} | {t / k:.3f} |")
-    print(f"\nfit: seconds = {a:.2f} + {b:.3f} N")
+    print(f"\nfit: seconds = {np.exp(log_c):.3f} N^{p:.2f}")
 
 
 if __name__ == "__main__":

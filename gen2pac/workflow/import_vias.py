@@ -4,13 +4,13 @@ Measured with ``bench/import_vias.py`` (one move through N pass points on an arc
 process, 4 intervals per segment, this project's 2-core machine under load, 2026-12-23): 19.1 s at
 N = 10, 59.5 s at 20, 446 s at 40. Planning grows faster than N (every segment is planned on its
 own, then the whole path together, whose problem grows with N): the least-squares power law
-through the three, t = 0.089 N^2.27 s, is the estimate; a faster machine divides it, the shape
+through the three, t = 0.088 N^2.27 s, is the estimate; a faster machine divides it, the shape
 stays.
 """
 
 from __future__ import annotations
 
-PLAN_S_COEFF = 0.089  # s, bench/import_vias.py (module docstring)
+PLAN_S_COEFF = 0.088  # s, bench/import_vias.py (module docstring)
 PLAN_S_POWER = 2.27
 WARN_AFTER_S = 60.0  # warn when a move alone is estimated to plan for longer than this
 

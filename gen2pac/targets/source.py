@@ -89,7 +89,9 @@ class ReadMotion:
     """A motion as ``import`` carries it over: its target (URDF rad), whether the program stops
     there (``exact``; else it passes), the point's name as written, where it stands, and the index
     of its row in the program's prediction (``record``); ``settle``: whether an exact stop waits for
-    the axes to settle (DENSO ``@E``; ``@0`` ends when the command arrives)."""
+    the axes to settle (DENSO ``@E``; ``@0`` ends when the command arrives); ``speed_kept``: whether
+    the speed it was commanded at is a % of the axes' speed a new program can keep (``gen2pac
+    import``; ABB speed data limit the TCP speed instead: False)."""
 
     q: object
     exact: bool
@@ -100,6 +102,7 @@ class ReadMotion:
     note: str = ""
     statement: int = -1  # index of the statement it came from (in the program's statements)
     settle: bool = True
+    speed_kept: bool = True
 
 
 @dataclass(frozen=True)

@@ -58,4 +58,4 @@ def speed_notes(legs, speeds, full_speed: bool) -> list[str]:
     if full_speed:
         return [f"note: --full-speed: the new program moves at 100 %; the old program's speeds were {what}"]
     return [f"note: the new program keeps the old program's speeds: {what} (the plan slowed down to them; "
-            "--full-speed moves at 100 %)"]
+            "trajectory.csv and report.html show it at 100 %; --full-speed moves at 100 %)"]

@@ -253,6 +253,11 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
     vias_read = sum(len(il.lines) - 1 for il in legs)  # a move's lines: its pass points and its goal
     notes.append(_payload_note(robot, payload))
     speeds = motion_speeds(prediction, robot, params)
+    unkept = {m.record for m in steps if isinstance(m, ReadMotion) and not m.speed_kept and m.record in speeds}
+    if any(speeds[r] != FULL for r in unkept):
+        notes.append("note: the program's speed data limit the TCP speed, not a % of the axes' speed the new program "
+                     "could keep: the new program moves at 100 % (--full-speed is the default for this language)")
+    speeds = {r: v for r, v in speeds.items() if r not in unkept}
     for il in legs:
         il.speed = leg_speed(speeds, il.records)
         if not full_speed:

@@ -333,3 +333,13 @@ def test_a_move_with_very_many_via_points_is_warned_about_with_an_estimate(vs, t
     assert not [x for x in read_import(tmp_path / "LONG.pac", vs, free_via=True).notes if x.startswith("warning:")]
     fig = read_import(FIG29 / "MOTION.pac", vs, jtable=FIG29 / "JTABLE.pac")
     assert not [x for x in fig.notes if x.startswith("warning:")]
+
+
+def test_abb_speed_data_are_not_taken_for_a_percent_of_the_axes(tmp_path):
+    """v20 on the last motion of a move limits the TCP there, not the axes' % over the move: the
+    import does not slow the whole move down to it; it says the new program moves at 100 %."""
+    mod = (PROGS / "abb" / "Module1.mod").read_text().replace("jPick\\NoEOffs, v200,", "jPick\\NoEOffs, v20,")
+    (tmp_path / "Module1.mod").write_text(mod)
+    imp = read_import(tmp_path / "Module1.mod", load_robot(name="irb120"))
+    assert all(leg.speed_pct == 100.0 for leg in imp.job.legs)
+    assert any("speed data limit the TCP speed" in n for n in imp.notes)

@@ -141,7 +141,8 @@ def predict(mod: RapidModule, robot, params: ControllerParams, override: float =
 
 def import_steps(mod: RapidModule, robot) -> list:
     """The module as ``import`` reads it (targets.source.ReadMotion / ReadAction): ``fine`` stops,
-    a zone passes."""
+    a zone passes; speed data limit the TCP speed, not a % of the axes' a new program keeps
+    (``speed_kept`` False)."""
     from gen2pac.targets.source import ReadAction, ReadMotion
     from gen2pac.types import Action
 
@@ -159,6 +160,6 @@ def import_steps(mod: RapidModule, robot) -> list:
         else:
             label = st.target if not st.target.startswith("[") else f"line {st.line}"
             out.append(ReadMotion(joint_target(robot, mod, st.target, st.line), st.zone == "fine", label, st.line,
-                                  st.file, rec, statement=i))
+                                  st.file, rec, statement=i, speed_kept=False))
         rec += 1
     return out

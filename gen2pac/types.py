@@ -237,6 +237,7 @@ class Job:
     report: bool = True
     limits_mode: str = "controller"
     path_program: bool = True
+    inline_forms: tuple[int, int] | None = None  # KRL: write PTP motions as inline forms with this (tool, base)
 
 
 # ============================================================================ planning
@@ -490,6 +491,8 @@ class Program:
         provenance: version, method, seed, estimated items, sample periods.
         table: what the J-table holds: "nodes" (every planned node), "forced" (the ``--points``
             points) or "waypoints" (the legs' start, via and goal points: the nodes did not fit).
+        inline_forms: KRL: (tool, base) of the inline forms the PTP motions are written as (the
+            source program's style, ``gen2pac import``); None: plain KRL.
     """
 
     name: str
@@ -505,6 +508,7 @@ class Program:
     limit_use: tuple[LimitUse, ...]
     provenance: Provenance
     table: str = "nodes"
+    inline_forms: tuple[int, int] | None = None
 
     @property
     def duration_s(self) -> float:

@@ -104,6 +104,10 @@ JOB_SCHEMA = Table((
         Key("report", Bool(), doc="write report.html (default true)"),
         Key("path_program", Bool(), doc="DENSO targets: also write NAME_PATH, the plan as the thesis wrote it "
                                         "(every planned node with @P; default true; as --no-path-program)"),
+        Key("inline_forms", List(Integer(minimum=0), length=2), doc="kuka-krc4: write the PTP program's motions as "
+                                                                    "the pendant's inline forms with this [tool, base] "
+                                                                    "(gen2pac import keeps a program's; default: "
+                                                                    "plain PTP)"),
     )), doc="How the programs are written."),
 ))
 
@@ -314,7 +318,8 @@ def load_job(path: str | Path, *, robot_override=None, targets: tuple[str, ...] 
               start_index=pg.get("start_index", 10), degrees_csv=bool(pg.get("degrees_csv", False)),
               controller_params=params, path_tolerance_deg=float(pg.get("path_tolerance_deg", 1.0)),
               point_table={n: points.deg[n] for n in points.deg}, source=str(path), report=bool(pg.get("report", True)),
-              limits_mode=pl.get("limits", "controller"), path_program=bool(pg.get("path_program", True)))
+              limits_mode=pl.get("limits", "controller"), path_program=bool(pg.get("path_program", True)),
+              inline_forms=None if "inline_forms" not in pg else tuple(int(x) for x in pg["inline_forms"]))
     job, note = keep_limits(job)
     return job, warnings + ([note] if note else [])
 
@@ -377,6 +382,7 @@ def dump_job(job: Job, header: str = "") -> str:
         lines += ["", "[planner]", *planner]
     program = [] if job.start_index == 10 else [f"start_index = {job.start_index}"]
     program += [] if job.path_program else ["path_program = false"]
+    program += [] if job.inline_forms is None else [f"inline_forms = [{job.inline_forms[0]}, {job.inline_forms[1]}]"]
     if program:
         lines += ["", "[program]", *program]
     carried = 0.0

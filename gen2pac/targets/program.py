@@ -205,6 +205,7 @@ def build_program(job: Job, plans: Sequence[Plan], max_number: int | None = None
         legs=tuple(legs),
         approach_speed_pct=APPROACH_SPEED_PCT,
         table=table,
+        inline_forms=job.inline_forms,
         start_number=start_number,
         limit_use=limit_use(robot, plans),
         provenance=Provenance(

@@ -23,6 +23,7 @@ from gen2pac.errors import UserError
 from gen2pac.targets.source import KEEP_DECLARATION, ReadAction, ReadMotion, ReadSetting, Skipped
 from gen2pac.types import Job, Leg, default_settings
 from gen2pac.targets.program import slow_down
+from gen2pac.workflow.import_style import inline_forms, unsuffixed
 from gen2pac.workflow.import_vias import many_vias_warning
 from gen2pac.workflow.import_speeds import FULL, leg_speed, motion_speeds, speed_notes, with_speeds
 
@@ -276,7 +277,7 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
     tgts = resolve_targets(tuple(targets), src_target, robot, skipped_targets)
     job_name = name or getattr(prog, "name", None) or path.stem
     if name is None:
-        job_name = _unsuffixed(job_name, tgts, path, notes)
+        job_name = unsuffixed(job_name, tgts, path, notes)
     n = intervals_for(method, legs, intervals)
     if n != default_settings(method).intervals and intervals is None:
         notes.append(f"note: the planner takes {n} intervals per segment (the longest move has "
@@ -287,7 +288,8 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
                          f"{k + 1} lie on the straight joint-space line from {il.leg.start_name} to "
                          f"{il.leg.goal_name}, which one PTP move follows anyway: --free-via lets the planner drop "
                          "them")
-    job = Job(robot=robot, legs=tuple(il.leg for il in legs), name=job_name,
+    inline = inline_forms(getattr(prog, "skipped", []), notes)
+    job = Job(robot=robot, legs=tuple(il.leg for il in legs), name=job_name, inline_forms=inline,
               title=f"{job_name}: re-planned by gen2pac import", method=method, seed=seed,
               settings=replace(default_settings(method), intervals=n), targets=tuple(t.name for t in tgts),
               controller_params=params, point_table=dict(point_deg), source=str(path), limits_mode=limits)
@@ -327,23 +329,6 @@ def _payload_note(robot, payload: float | None) -> str:
     warn = check_payload(robot, make_payload(payload, None, None))
     return (f"note: every move is planned carrying {payload:g} kg (--payload; the program's own payload is not read)"
             + (f"; {warn}" if warn else ""))
-
-
-def _unsuffixed(name: str, tgts, path: Path, notes: list[str]) -> str:
-    """The job's name for a program whose name ends in the suffix a target appends to one of its
-    programs (KUKA's spline program ``{name}_S``): without it, so that program keeps the source's
-    name (TEND_S.src -> TEND.src and TEND_S.src, not TEND_S.src and TEND_S_S.src)."""
-    for t in tgts:
-        for template, pattern, *_ in t.files:
-            m = re.fullmatch(r"\{name\}([A-Za-z0-9_]+)\.[A-Za-z0-9]+", pattern)
-            if m and name.upper().endswith(m.group(1).upper()) and len(name) > len(m.group(1)):
-                base = name[: -len(m.group(1))]
-                plain = next((p for _t, p, *_ in t.files if p.startswith("{name}.")), pattern).format(name=base)
-                notes.append(f"note: the new programs are {plain} and {pattern.format(name=base)}: {t.name} appends "
-                             f"{m.group(1)} to its {template.split('.')[0]} program's name, so that one keeps "
-                             f"{path.name}'s name (not {pattern.format(name=name)}); --name sets another")
-                return base
-    return name
 
 
 # ------------------------------------------------------------------------------ before / after

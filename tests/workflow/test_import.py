@@ -343,3 +343,35 @@ def test_abb_speed_data_are_not_taken_for_a_percent_of_the_axes(tmp_path):
     imp = read_import(tmp_path / "Module1.mod", load_robot(name="irb120"))
     assert all(leg.speed_pct == 100.0 for leg in imp.job.legs)
     assert any("speed data limit the TCP speed" in n for n in imp.notes)
+
+
+@pytest.mark.slow
+def test_kuka_inline_forms_stay_inline_forms(tmp_path):
+    """PALLET.src's motions are the pendant's inline forms: the new PTP program writes each of its
+    motions as one too (fold, PDAT_ACT / FDAT_ACT, BAS(#PTP_PARAMS, v), the PDAT and FDAT in the
+    .dat, the source's Tool[1] Base[0]), predicted as the program chosen; a plain program stays plain."""
+    kr6 = load_robot(name="kr6r900")
+    imp = read_import(PROGS / "kuka" / "PALLET.src", kr6, intervals=4)
+    assert imp.job.inline_forms == (1, 0)
+    files, c = run_import(imp, jobs=1)
+    src = files["kuka-krc4/PALLET.src"].decode("ascii").splitlines()
+    ptp = [i for i, ln in enumerate(src) if ln.startswith("PTP ")]
+    for i in ptp:
+        assert src[i - 5].startswith(";FOLD PTP P") and ";%{PE}" in src[i - 5] and "Tool[1] Base[0]" in src[i - 5]
+        assert src[i - 1].startswith("BAS(#PTP_PARAMS,") and src[i + 1] == ";ENDFOLD"
+    dat = files["kuka-krc4/PALLET.dat"].decode("ascii")
+    assert dat.count("DECL PDAT PPDAT") == len(ptp) and "DECL FDAT FP10={TOOL_NO 1,BASE_NO 0" in dat
+    assert "$VEL_AXIS" not in "\n".join(src)
+    for rel, data in files.items():
+        if rel.startswith("kuka-krc4/"):
+            (tmp_path / Path(rel).name).write_bytes(data)
+    from gen2pac.workflow.simulate import predict, read_program
+    from gen2pac.execution.params import load_params
+
+    family, prog = read_program(tmp_path / "PALLET.src")
+    plan = json.loads(files["plan.json"])
+    got = predict(family, prog, kr6.physics_only(), load_params(kr6), 100.0).cycle_s
+    assert got == pytest.approx(plan["execution"]["kuka-krc4"]["programs"]["PALLET"]["predicted_s"], abs=1e-3)
+    plain = read_import(PROGS / "kuka" / "GATE.src", kr6, intervals=4)
+    assert plain.job.inline_forms is None
+    assert load_job_text(dump_job(imp.job)).inline_forms == (1, 0)

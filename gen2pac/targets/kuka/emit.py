@@ -187,9 +187,25 @@ def _axis_lines(items) -> dict:
             "acc": [{"i": str(s.axis), "v": fmt(s.value, 0)} for s in items if s.kind == "ACC"]}
 
 
-def _body(choice: ProgramChoice) -> list[dict]:
-    """The program's items after BAS / $APO: per motion its axis settings and PTP, per spline block
-    its segments, the I/O and waits; notes before each leg; predicted times as comments."""
+def inline_form(st: KrlPtp, axes: list, k: int, tool_base: tuple[int, int]) -> dict:
+    """A classic PTP motion as the pendant's inline form (fold): point ``P<n>`` of ``XP<n>``, its
+    PDAT number ``k``, the speed and acceleration of its axis settings (the same on every axis),
+    ``C_PTP`` or exact; its .dat lines (FDAT with the tool and base, PDAT with VEL, ACC and
+    APO_DIST = KUKA_CPTP_PCT, as ``$APO.CPTP``: the virtual controller times it as the plain PTP)."""
+    vel = next(fmt(a.value, 0) for a in axes if a.kind == "VEL")
+    acc = next(fmt(a.value, 0) for a in axes if a.kind == "ACC")
+    p = st.point[1:]  # XP14 -> P14
+    tool, base = tool_base
+    return {"p": p, "cont": " CONT" if st.blend else "", "c": st.blend or "", "vel": vel, "pdat": f"PDAT{k}",
+            "tool": str(tool), "base": str(base),
+            "dat": [f"DECL FDAT F{p}={{TOOL_NO {tool},BASE_NO {base},IPO_FRAME #BASE,POINT2[] \" \"}}",
+                    f"DECL PDAT PPDAT{k}={{VEL {vel}.000,ACC {acc}.000,APO_DIST {KUKA_CPTP_PCT}.000,APO_MODE #CPTP}}"]}
+
+
+def _body(choice: ProgramChoice, inline: tuple[int, int] | None = None) -> list[dict]:
+    """The program's items after BAS / $APO: per motion its axis settings and PTP (``inline``: as an
+    inline form with this tool and base), per spline block its segments, the I/O and waits; notes
+    before each leg; predicted times as comments."""
     records = iter(choice.prediction.motions)
     notes = dict(choice.notes)
     out, pending = [], []
@@ -204,6 +220,8 @@ def _body(choice: ProgramChoice) -> list[dict]:
         if pending and not isinstance(st, (KrlPtp, KrlSpline)):
             raise UserError("kuka-krc4: axis settings must precede a motion (a bug; report it)")
         axes = _axis_lines(pending)
+        fold = inline_form(st, pending, 1 + sum(1 for o in out if o.get("fold")), inline) \
+            if inline is not None and isinstance(st, KrlPtp) else None
         pending = []
         if isinstance(st, KrlPtp):
             rec = next(records)
@@ -211,7 +229,7 @@ def _body(choice: ProgramChoice) -> list[dict]:
             comment = f"to the start point {st.point}, exact stop" if first else \
                 f"{st.point}: {fmt(rec.start_s, 3)} -> {fmt(rec.end_s, 3)} s predicted" + ("" if st.blend else ", exact stop")
             out.append({"kind": "ptp", **axes, "point": st.point, "blend": f" {st.blend}" if st.blend else "",
-                        "comment": comment})
+                        "comment": comment, "fold": fold})
         elif isinstance(st, KrlSpline):
             recs = [next(records) for _ in st.segments]
             timed = st.timed_from is not None
@@ -245,11 +263,14 @@ def context_extra(target: Target, program, ctx: dict, choices: tuple) -> dict:
         for p, vals in zip(program.points, axes6)
     ]
     ptp, spl = choices
+    ptp_body = _body(ptp, program.inline_forms)
+    inline_dat = list(dict.fromkeys(line for o in ptp_body if o.get("fold") for line in o["fold"]["dat"]))
     return {
+        "inline_dat": inline_dat,
         "spline_name": f"{program.name}_S",
         "kuka_points": points,
         "cptp": str(KUKA_CPTP_PCT),
-        "ptp_body": _body(ptp),
+        "ptp_body": ptp_body,
         "spline_body": _body(spl),
         "x": execution_context(ptp, program.duration_s),
         "xs": execution_context(spl, program.duration_s),

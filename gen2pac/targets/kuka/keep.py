@@ -35,8 +35,9 @@ def carry(files: dict[str, bytes], folder: str, name: str, placed: dict, legs: i
                     new = insert_lines(text, "\r\n", r"^DEF\s", ok, "", after=True)
                 elif pos == "before":
                     new = insert_lines(text, "\r\n", r"^; to the start point", ok, "")
-                elif pos == "start":
-                    new = insert_lines(text, "\r\n", r"^PTP ", ok, "", after=True)
+                elif pos == "start":  # after the first PTP, or the inline form (fold) holding it
+                    folded = ";FOLD PTP " in text
+                    new = insert_lines(text, "\r\n", r"^;ENDFOLD" if folded else r"^PTP ", ok, "", after=True)
                 else:
                     k = pos[1]
                     new = insert_lines(text, "\r\n", rf"^; move {k + 2}:", ok, "") if k + 1 < legs else None

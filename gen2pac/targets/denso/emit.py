@@ -208,7 +208,10 @@ def context_extra(target: Target, program, ctx: dict, choices: tuple[ProgramChoi
                              "after the start)",
               "predicted": f"{chosen.repeat_s:.4f}"}]
     out = {"body": _body(chosen), "x": execution_context(chosen, program.duration_s), "path_program": path is not None,
-           "times": times}
+           "times": times,
+           "kept_speeds": any((leg.speed_cap_pct, leg.accel_cap_pct) != (100, 100) for leg in program.legs),
+           "stop_note": "" if all(leg.settle for leg in program.legs) else
+           " (@0, no encoder check, where the old program stopped with @0)"}
     if path is not None:
         times.append({"program": path.name, "file": path.name + suffix,
                       "description": f"the plan in the thesis's form: {path.points} planned nodes with @P at S=100 "

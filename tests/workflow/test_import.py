@@ -375,3 +375,20 @@ def test_kuka_inline_forms_stay_inline_forms(tmp_path):
     plain = read_import(PROGS / "kuka" / "GATE.src", kr6, intervals=4)
     assert plain.job.inline_forms is None
     assert load_job_text(dump_job(imp.job)).inline_forms == (1, 0)
+
+
+@pytest.mark.slow
+def test_an_acceleration_below_the_speeds_square_is_written_as_accel_and_decel(vs, tmp_path):
+    """SPEED 50 then ACCEL 10 (below the 25 % that S=50 implies): the new motions carry ACCEL=10,
+    DECEL=10, and the program read back is predicted as gen2pac chose it."""
+    (tmp_path / "GENTLE.pac").write_text("PROGRAM GENTLE\n  J1 = (0, 0, 90, 0, 90, 0)\n  J2 = (40, 20, 80, 0, 60, 0)\n"
+                                         "  SPEED 50\n  ACCEL 10\n  MOVE P, @E J1\n  MOVE P, @E J2\n  MOVE P, @E J1\n"
+                                         "END\n")
+    imp = read_import(tmp_path / "GENTLE.pac", vs, intervals=4)
+    assert [(leg.speed_pct, leg.accel_pct) for leg in imp.job.legs] == [(50.0, 10.0), (50.0, 10.0)]
+    files, c = run_import(imp, jobs=1)
+    moves = [ln for ln in files["denso-rc7/GENTLE.pac"].decode("ascii").splitlines() if ln.strip().startswith("MOVE")]
+    assert all(", ACCEL=10, DECEL=10" in m for m in moves[1:])
+    plan = json.loads(files["plan.json"])
+    assert c["total"]["new_predicted_s"] == pytest.approx(plan["execution"]["denso-rc7"]["predicted_s"], abs=1e-6)
+    assert c["total"]["new_predicted_s"] > c["total"]["full_speed_predicted_s"]

@@ -537,12 +537,15 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
             "planned_s": round(float(p.trajectory.duration) * slow_down(leg), 6),
             "actions": len(leg.actions),
         })
-    for m in moves:
+    for m, il in zip(moves, imp.legs):
         if m["new_predicted_s"] is not None and m["new_predicted_s"] > m["old_predicted_s"] + 1e-6:
+            slow = il.leg.speed_pct < 100 or il.leg.accel_pct < 100
+            why = (f"the new move keeps the slowest of the old motions' speeds ({il.leg.speed_pct:g} %) over all of it "
+                   "(--full-speed: 100 %), or " if slow else "")
             imp.notes.append(f"move {m['move']} ({m['from']} -> {m['to']}) is predicted slower than in the old program "
-                             f"({m['new_predicted_s']:.3f} s against {m['old_predicted_s']:.3f} s): the new program "
-                             "ends every move with an exact stop that settles (@E, fine, exact PTP), the old one did "
-                             "not; the cycle is what counts")
+                             f"({m['new_predicted_s']:.3f} s against {m['old_predicted_s']:.3f} s): {why}the new "
+                             "program ends the move with an exact stop where the old one passed; the cycle is what "
+                             "counts")
     comparison = {
         "source": imp.files, "family": imp.family, "target": main, "program": program,
         "moves": moves,

@@ -31,7 +31,7 @@ from gen2pac.cli.common import handle_errors
 @click.option("--limits", "limits", type=click.Choice(["controller", "physics"]), default="controller",
               show_default=True, help="As for `gen2pac plan`: keep the controller's command limits, or plan on the "
                                       "physics model alone.")
-@click.option("--payload", "payload", type=click.FloatRange(min=0.0), default=None, metavar="KG",
+@click.option("--payload", "payload", default=None, metavar="KG",
               help="Payload mass every move carries, kg (a program's payload cannot be read: 0 kg without this).")
 @click.option("--job-out", "job_out", type=click.Path(dir_okay=False), metavar="FILE",
               help="Also write the job that was read as a job file (TOML), to edit and plan with `gen2pac plan --job`.")
@@ -85,11 +85,14 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
                             f"{WRITTEN_MARK!r}); --force replaces only job files gen2pac wrote: give another file")
         if not job_path.parent.exists():
             raise UserError(f"--job-out {job_out!r}: folder {str(job_path.parent)!r} does not exist")
+    from gen2pac.job.checks import make_payload
+
+    mass = None if payload is None else make_payload(payload, None, None).mass  # a bad value: one line, exit 2
     robot = load_robot(name=robot_name)
     skipped_targets: list[str] = []
     imp = read_import(program, robot, jtable=jtable, config_dat=config_dat, targets=targets, free_via=free_via,
                       name=name, seed=seed, intervals=intervals, skipped_targets=skipped_targets, limits=limits,
-                      payload=payload, full_speed=full_speed)
+                      payload=mass, full_speed=full_speed)
     job = imp.job
     if not quiet:
         click.echo(read_summary(imp), err=True)

@@ -392,3 +392,9 @@ def test_an_acceleration_below_the_speeds_square_is_written_as_accel_and_decel(v
     plan = json.loads(files["plan.json"])
     assert c["total"]["new_predicted_s"] == pytest.approx(plan["execution"]["denso-rc7"]["predicted_s"], abs=1e-6)
     assert c["total"]["new_predicted_s"] > c["total"]["full_speed_predicted_s"]
+
+
+def test_a_bad_payload_is_one_line(tmp_path):
+    res = CliRunner().invoke(main, ["import", str(PROGS / "denso" / "SLOWP.pac"), "--robot", "vs6556g", "--out",
+                                    str(tmp_path / "o"), "--payload", "-1"])
+    assert res.exit_code == 2 and res.output.count("\n") == 1 and res.output.startswith("error: --payload")

@@ -148,6 +148,8 @@ class Leg:
             controller's 100 % (``gen2pac import`` keeps them; program.py slows the plan to them).
         settle: whether the exact stop at ``goal`` waits for the axes to settle (DENSO ``@E``);
             False: the move ends when the command arrives (DENSO ``@0``; other targets always settle).
+        motion_speeds: per motion of the move (to each via point, then to the goal) its own
+            (speed %, acceleration %), at least ``speed_pct`` / ``accel_pct``; empty: those for all.
     """
 
     start: np.ndarray
@@ -165,6 +167,7 @@ class Leg:
     speed_pct: float = 100.0
     accel_pct: float = 100.0
     settle: bool = True
+    motion_speeds: tuple[tuple[float, float], ...] = ()
 
     @property
     def waypoints(self) -> list[np.ndarray]:
@@ -458,6 +461,8 @@ class ProgramLeg:
         speed_cap_pct, accel_cap_pct: the leg's speed and acceleration at most, % of the
             controller's 100 % (the programmer's, Leg.speed_pct / accel_pct): the "100 %" of its motions.
         settle: whether its goal's exact stop settles (Leg.settle).
+        motion_caps: per motion of the job's move (to each via point, then the goal) its (speed,
+            acceleration) at most, whole % (Leg.motion_speeds); empty: the caps above for all.
     """
 
     index: int
@@ -472,6 +477,7 @@ class ProgramLeg:
     speed_cap_pct: float = 100.0
     accel_cap_pct: float = 100.0
     settle: bool = True
+    motion_caps: tuple[tuple[int, int], ...] = ()
 
 
 @dataclass(frozen=True)

@@ -80,6 +80,9 @@ JOB_SCHEMA = Table((
                                                                           "100)"),
         Key("settle", Bool(), doc="DENSO: false ends the move when the command arrives (@0) instead of after the "
                                   "encoder check (@E, default true)"),
+        Key("motion_speeds", List(List(Number(minimum=1.0, maximum=100.0, unit="%"), length=2)),
+            doc="per motion (to each via point, then to `to`) its [speed %, acceleration %], one more than "
+                "`via` has (gen2pac import keeps a program's; default: speed_pct / accel_pct for all)"),
     ))), required=True, doc="The moves, in program order."),
     Key("planner", Table((
         Key("intervals", Integer(minimum=3), doc="time intervals N per move segment (N + 1 node points); default "
@@ -277,7 +280,12 @@ def load_job(path: str | Path, *, robot_override=None, targets: tuple[str, ...] 
                   actions=tuple(_action(path, f"{key}.after[{k}]", a) for k, a in enumerate(mv.get("after", []))),
                   start_name=cur_name, goal_name=mv["to"], via_names=tuple(via_names),
                   speed_pct=float(mv.get("speed_pct", 100.0)), accel_pct=float(mv.get("accel_pct", 100.0)),
-                  settle=bool(mv.get("settle", True)))
+                  settle=bool(mv.get("settle", True)),
+                  motion_speeds=tuple((float(v), float(a)) for v, a in mv.get("motion_speeds", [])))
+        if leg.motion_speeds and len(leg.motion_speeds) != len(vias) + 1:
+            _fail(path, f"{key}.motion_speeds", f"{len(leg.motion_speeds)} motions for {len(vias)} via point"
+                                                f"{'s' if len(vias) != 1 else ''}; give {len(vias) + 1} (one per via "
+                                                "point, then the goal)")
         try:
             check_leg(leg, robot)
         except UserError as exc:
@@ -397,6 +405,9 @@ def dump_job(job: Job, header: str = "") -> str:
             lines.append(f"after = [{', '.join(_action_toml(a) for a in leg.actions)}]")
         lines += [f"{k} = {_toml_value(v)}" for k, v, default in (("speed_pct", leg.speed_pct, 100.0),
                   ("accel_pct", leg.accel_pct, 100.0), ("settle", leg.settle, True)) if v != default]
+        if leg.motion_speeds:
+            lines.append("motion_speeds = [" + ", ".join(f"[{_toml_value(v)}, {_toml_value(a)}]"
+                                                         for v, a in leg.motion_speeds) + "]")
     return "\n".join(lines) + "\n"
 
 

@@ -80,11 +80,25 @@ def check_numbering(points: int | None, start_number: int, n_rows: int, max_numb
         )
 
 
+def _whole(pct: float) -> int:
+    return int(max(1, min(100, math.floor(float(pct) + 1e-9))))
+
+
 def caps(leg) -> tuple[int, int]:
     """The leg's speed and acceleration at most, whole % of the controller's 100 % (never above the
     programmer's Leg.speed_pct / accel_pct: rounded down, at least 1)."""
-    return (int(max(1, min(100, math.floor(float(leg.speed_pct) + 1e-9)))),
-            int(max(1, min(100, math.floor(float(leg.accel_pct) + 1e-9)))))
+    return _whole(leg.speed_pct), _whole(leg.accel_pct)
+
+
+def cap_at(leg, node: int) -> tuple[int, int]:
+    """The (speed, acceleration) at most of a ProgramLeg's motion that ends at its point ``node``
+    (position in ``leg.points``): that of the old motion whose stretch of the path holds it (the
+    motion to the first via point at or after ``node``, else to the goal; ProgramLeg.motion_caps),
+    else the leg's."""
+    if not leg.motion_caps:
+        return int(leg.speed_cap_pct), int(leg.accel_cap_pct)
+    k = next((i for i, p in enumerate(leg.via_positions) if p >= node), len(leg.via_positions))
+    return leg.motion_caps[min(k, len(leg.motion_caps) - 1)]
 
 
 def slow_down(leg) -> float:
@@ -192,7 +206,8 @@ def build_program(job: Job, plans: Sequence[Plan], max_number: int | None = None
         legs.append(ProgramLeg(leg.index, tuple(idx), tuple(segs), float(traj.duration) * k, path_q,
                                via_positions=tuple(via_pos), actions=tuple(leg.actions), payload_kg=leg.payload.mass,
                                names=tuple(sorted((p, v) for p, v in names.items() if v)),
-                               speed_cap_pct=cap_v, accel_cap_pct=cap_a, settle=leg.settle))
+                               speed_cap_pct=cap_v, accel_cap_pct=cap_a, settle=leg.settle,
+                               motion_caps=tuple((_whole(v), _whole(a)) for v, a in leg.motion_speeds)))
     kept = limits_summary(job, job.controller_params)
     return Program(
         name=job.name,

@@ -43,9 +43,20 @@ def leg_speed(speeds: dict, records) -> tuple[float, float]:
     return min(v for v, _a in got), min(a for _v, a in got)
 
 
-def with_speeds(legs, speeds) -> tuple:
-    """``legs`` (types.Leg) with the (speed %, acceleration %) of ``speeds``, one per leg."""
-    return tuple(replace(leg, speed_pct=v, accel_pct=a) for leg, (v, a) in zip(legs, speeds))
+def motion_list(speeds: dict, records, vias: int) -> tuple[tuple[float, float], ...]:
+    """Per motion of a move (Leg.motion_speeds): its own speed and acceleration %, when the move
+    kept its ``vias`` via points (one motion each, then the goal: ``records``) and they differ;
+    else empty (the move's slowest for all)."""
+    got = tuple(speeds.get(r, FULL) for r in records)
+    return got if len(got) == vias + 1 and len(set(got)) > 1 else ()
+
+
+def with_speeds(legs, speeds, motions=None) -> tuple:
+    """``legs`` (types.Leg) with the (speed %, acceleration %) of ``speeds``, one per leg, and per
+    motion ``motions`` (Leg.motion_speeds, one tuple per leg; None: the same for every motion)."""
+    motions = motions if motions is not None else [()] * len(legs)
+    return tuple(replace(leg, speed_pct=v, accel_pct=a, motion_speeds=tuple(m))
+                 for leg, (v, a), m in zip(legs, speeds, motions))
 
 
 def speed_notes(legs, speeds, full_speed: bool) -> list[str]:

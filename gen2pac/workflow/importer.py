@@ -25,7 +25,7 @@ from gen2pac.types import Job, Leg, default_settings
 from gen2pac.targets.program import slow_down
 from gen2pac.workflow.import_style import inline_forms, unsuffixed
 from gen2pac.workflow.import_vias import many_vias_warning
-from gen2pac.workflow.import_speeds import FULL, leg_speed, motion_speeds, speed_notes, with_speeds
+from gen2pac.workflow.import_speeds import FULL, leg_speed, motion_list, motion_speeds, speed_notes, with_speeds
 
 _NAME_OK = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 SAME_DEG = 1e-6  # two targets closer than this on every joint are the same point
@@ -44,6 +44,7 @@ class ImportedLeg:
     action_records: tuple[int, ...] = ()
     records: tuple[int, ...] = ()  # the prediction rows of its motions
     speed: tuple[float, float] = (100.0, 100.0)  # the programmer's speed and acceleration % (import_speeds)
+    motion_speeds: tuple = ()  # per motion, where they differ (Leg.motion_speeds)
 
 
 @dataclass
@@ -261,8 +262,9 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
     speeds = {r: v for r, v in speeds.items() if r not in unkept}
     for il in legs:
         il.speed = leg_speed(speeds, il.records)
+        il.motion_speeds = motion_list(speeds, il.records, len(il.leg.vias))
         if not full_speed:
-            il.leg = replace(il.leg, speed_pct=il.speed[0], accel_pct=il.speed[1])
+            il.leg = with_speeds([il.leg], [il.speed], [il.motion_speeds])[0]
     notes += speed_notes([il.leg for il in legs], [il.speed for il in legs], full_speed)
     for il in legs:
         if payload is not None:
@@ -514,7 +516,8 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
     if main is not None:
         program = plan["execution"][main]["program"]
         new_total, new_legs = _new_times(files, plan, main, program, job)
-        other = with_speeds(job.legs, [FULL if not imp.full_speed else il.speed for il in imp.legs])
+        other = with_speeds(job.legs, [FULL] * len(imp.legs)) if not imp.full_speed else \
+            with_speeds(job.legs, [il.speed for il in imp.legs], [il.motion_speeds for il in imp.legs])
         if other != job.legs:  # the same program at the other speeds: what the speed alone buys
             o_job = replace(job, legs=other)
             o_files, o_plan = render(o_job, [replace(p, leg=leg) for p, leg in zip(plans, other)])

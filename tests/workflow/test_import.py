@@ -398,3 +398,20 @@ def test_a_bad_payload_is_one_line(tmp_path):
     res = CliRunner().invoke(main, ["import", str(PROGS / "denso" / "SLOWP.pac"), "--robot", "vs6556g", "--out",
                                     str(tmp_path / "o"), "--payload", "-1"])
     assert res.exit_code == 2 and res.output.count("\n") == 1 and res.output.startswith("error: --payload")
+
+
+@pytest.mark.slow
+def test_each_motion_keeps_its_own_speed():
+    """PALLET's move 1: XP1 at Vel=100 %, XP2 at 50 % (PDAT2's ACC 60 %): the new PTP program's
+    motion through XP1 stays at 100 % and the one to XP2 at 50 / 60 %; the job file keeps both."""
+    kr6 = load_robot(name="kr6r900")
+    imp = read_import(PROGS / "kuka" / "PALLET.src", kr6, intervals=4)
+    assert imp.job.legs[0].motion_speeds == ((100.0, 100.0), (50.0, 60.0))
+    assert load_job_text(dump_job(imp.job)).legs[0].motion_speeds == ((100.0, 100.0), (50.0, 60.0))
+    files, c = run_import(imp, jobs=1)
+    src = files["kuka-krc4/PALLET.src"].decode("ascii").splitlines()
+    speed = {src[i].split()[1]: src[i - 1] for i, ln in enumerate(src) if ln.startswith("PTP ")}
+    dat = files["kuka-krc4/PALLET.dat"].decode("ascii")
+    first, goal = "XP14", "XP18"  # move 1: its via point XP1 and its goal XP2 (the J-table's numbers)
+    assert speed[first] == "BAS(#PTP_PARAMS,100)" and speed[goal] == "BAS(#PTP_PARAMS,50)"
+    assert "DECL PDAT PPDAT3={VEL 50.000,ACC 60.000" in dat

@@ -31,6 +31,7 @@ from gen2pac.targets.choice import (Candidate, EmitOptions, LegChoice, ProgramCh
 from gen2pac.execution.engine import PathDistance
 from gen2pac.targets.denso import controller, path_name
 from gen2pac.targets.denso.read import PacMove, PacProgram, PacSetting, PacWait
+from gen2pac.targets.program import cap_at
 
 
 def points_table(program, decimals: int = 3) -> dict[int, tuple[float, ...]]:
@@ -39,10 +40,11 @@ def points_table(program, decimals: int = 3) -> dict[int, tuple[float, ...]]:
 
 
 def _speed(program, leg, nodes: tuple[int, ...], i: int, rule: str) -> int:
-    if rule == "100":  # the leg's 100 %: the programmer's speed where gen2pac import kept it
-        return int(leg.speed_cap_pct)
+    cap = cap_at(leg, nodes[i])[0]  # the motion's 100 %: the programmer's speed where gen2pac import kept it
+    if rule == "100":
+        return cap
     segs = leg.segments[nodes[i - 1]: nodes[i]]
-    return min(int(leg.speed_cap_pct), max(s.speed_pct for s in segs))
+    return min(cap, max(s.speed_pct for s in segs))
 
 
 def leg_moves(program, leg, cand: Candidate) -> list[PacMove]:
@@ -58,7 +60,8 @@ def leg_moves(program, leg, cand: Candidate) -> list[PacMove]:
     for i in range(1, len(nums)):
         last = i == len(nums) - 1
         s = _speed(program, leg, cand.nodes, i, rule)
-        acc = None if s * s / 100.0 <= leg.accel_cap_pct else int(leg.accel_cap_pct)
+        cap_a = cap_at(leg, cand.nodes[i])[1]
+        acc = None if s * s / 100.0 <= cap_a else cap_a
         out.append(PacMove(stop if last else mode, nums[i], s, acc, acc))
     return out
 

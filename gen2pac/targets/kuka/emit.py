@@ -27,6 +27,7 @@ from gen2pac.errors import UserError
 from gen2pac.targets.base import Target, execution_context, fmt, safe_text, six_axes
 from gen2pac.targets.choice import Candidate, EmitOptions, ProgramChoice, chains, choose_leg, leg_note, naive_candidate
 from gen2pac.targets.kuka import controller
+from gen2pac.targets.program import cap_at
 from gen2pac.targets.kuka.read import KrlAxes, KrlProgram, KrlPtp, KrlSetting, KrlSpline, KrlSptp, KrlWait
 
 KUKA_CPTP_PCT = 50  # $APO.CPTP of C_PTP pass points: blending starts at most a quarter of a motion before its point
@@ -74,7 +75,8 @@ def _planned(leg, nodes, i) -> tuple[int, int]:
     segs = leg.segments[nodes[i - 1]: nodes[i]]
     vel = max(s.speed_pct for s in segs)
     accs = [x for s in segs for x in (s.accel_pct, s.decel_pct) if x is not None]
-    return min(vel, int(leg.speed_cap_pct)), min(max(accs) if accs else 100, int(leg.accel_cap_pct))
+    cap_v, cap_a = cap_at(leg, nodes[i])
+    return min(vel, cap_v), min(max(accs) if accs else 100, cap_a)
 
 
 def _caps(leg) -> tuple[int, int]:
@@ -88,7 +90,8 @@ def ptp_moves(program, leg, cand: Candidate) -> list:
     names = [point_name(program, leg.points[k]) for k in cand.nodes]
     out = []
     for i in range(1, len(names)):
-        vel, acc = _caps(leg) if cand.variant.get("speed", "100") == "100" else _planned(leg, cand.nodes, i)
+        vel, acc = cap_at(leg, cand.nodes[i]) if cand.variant.get("speed", "100") == "100" else \
+            _planned(leg, cand.nodes, i)
         out += _axes(vel, acc)
         out.append(KrlPtp(names[i], None if i == len(names) - 1 else "C_PTP"))
     return out

@@ -543,8 +543,8 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
     for m, il in zip(moves, imp.legs):
         if m["new_predicted_s"] is not None and m["new_predicted_s"] > m["old_predicted_s"] + 1e-6:
             slow = il.leg.speed_pct < 100 or il.leg.accel_pct < 100
-            why = (f"the new move keeps the slowest of the old motions' speeds ({il.leg.speed_pct:g} %) over all of it "
-                   "(--full-speed: 100 %), or " if slow else "")
+            why = (f"the new move keeps the old motions' speeds, its plan the slowest of them ({il.leg.speed_pct:g} %; "
+                   "--full-speed: 100 %), or " if slow else "")
             imp.notes.append(f"move {m['move']} ({m['from']} -> {m['to']}) is predicted slower than in the old program "
                              f"({m['new_predicted_s']:.3f} s against {m['old_predicted_s']:.3f} s): {why}the new "
                              "program ends the move with an exact stop where the old one passed; the cycle is what "

@@ -144,6 +144,12 @@ class Leg:
         payload: the payload carried on this leg.
         actions: what the program does after the exact stop at ``goal``.
         start_name, goal_name, via_names: the job's point names (for comments; None: unnamed).
+        speed_pct, accel_pct: the programmer's speed and acceleration for the move, % of the
+            controller's 100 % (``gen2pac import`` keeps them; program.py slows the plan to them).
+        settle: whether the exact stop at ``goal`` waits for the axes to settle (DENSO ``@E``);
+            False: the move ends when the command arrives (DENSO ``@0``; other targets always settle).
+        motion_speeds: per motion of the move (to each via point, then to the goal) its own
+            (speed %, acceleration %), at least ``speed_pct`` / ``accel_pct``; empty: those for all.
     """
 
     start: np.ndarray
@@ -158,6 +164,10 @@ class Leg:
     start_name: str | None = None
     goal_name: str | None = None
     via_names: tuple[str, ...] = ()
+    speed_pct: float = 100.0
+    accel_pct: float = 100.0
+    settle: bool = True
+    motion_speeds: tuple[tuple[float, float], ...] = ()
 
     @property
     def waypoints(self) -> list[np.ndarray]:
@@ -230,6 +240,7 @@ class Job:
     report: bool = True
     limits_mode: str = "controller"
     path_program: bool = True
+    inline_forms: tuple[int, int] | None = None  # KRL: write PTP motions as inline forms with this (tool, base)
 
 
 # ============================================================================ planning
@@ -461,6 +472,11 @@ class ProgramLeg:
         actions: what the program does after the leg's exact stop.
         payload_kg: the payload carried on the leg (for comments).
         names: position in ``points`` -> the job's point name.
+        speed_cap_pct, accel_cap_pct: the leg's speed and acceleration at most, % of the
+            controller's 100 % (the programmer's, Leg.speed_pct / accel_pct): the "100 %" of its motions.
+        settle: whether its goal's exact stop settles (Leg.settle).
+        motion_caps: per motion of the job's move (to each via point, then the goal) its (speed,
+            acceleration) at most, whole % (Leg.motion_speeds); empty: the caps above for all.
     """
 
     index: int
@@ -472,6 +488,10 @@ class ProgramLeg:
     actions: tuple[Action, ...] = ()
     payload_kg: float = 0.0
     names: tuple[tuple[int, str], ...] = ()
+    speed_cap_pct: float = 100.0
+    accel_cap_pct: float = 100.0
+    settle: bool = True
+    motion_caps: tuple[tuple[int, int], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -494,6 +514,8 @@ class Program:
         table_note: with "waypoints", why, in words ("the 91 planned nodes do not fit J10..J99",
             the controller's last J variable); "" otherwise. table_advice: with "waypoints", how every
             node would fit ("with 22 intervals a segment or fewer ..."), if fewer intervals can.
+        inline_forms: KRL: (tool, base) of the inline forms the PTP motions are written as (the
+            source program's style, ``gen2pac import``); None: plain KRL.
     """
 
     name: str
@@ -509,6 +531,7 @@ class Program:
     limit_use: tuple[LimitUse, ...]
     provenance: Provenance
     table: str = "nodes"
+    inline_forms: tuple[int, int] | None = None
     table_note: str = ""
     table_advice: str = ""
 

@@ -25,9 +25,14 @@ from gen2pac.cli.common import handle_errors
               help="Output target (repeatable, or `all`; default: the program's own controller).")
 @click.option("--free-via", "free_via", is_flag=True,
               help="Let the planner drop the program's pass points (default: the new path passes through them).")
+@click.option("--full-speed", "full_speed", is_flag=True,
+              help="Move at 100 % (default: each move at the old program's speed and acceleration, the slowest of "
+                   "its motions; the table shows both).")
 @click.option("--limits", "limits", type=click.Choice(["controller", "physics"]), default="controller",
               show_default=True, help="As for `gen2pac plan`: keep the controller's command limits, or plan on the "
                                       "physics model alone.")
+@click.option("--payload", "payload", default=None, metavar="KG",
+              help="Payload mass every move carries, kg (a program's payload cannot be read: 0 kg without this).")
 @click.option("--job-out", "job_out", type=click.Path(dir_okay=False), metavar="FILE",
               help="Also write the job that was read as a job file (TOML), to edit and plan with `gen2pac plan --job`.")
 @click.option("--name", default=None, help="New program name (default: the old program's).")
@@ -41,13 +46,14 @@ from gen2pac.cli.common import handle_errors
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar or summary.")
 @click.option("--debug", is_flag=True, help="Show tracebacks.")
 @handle_errors
-def import_command(program, robot_name, out, jtable, config_dat, targets, free_via, limits, job_out, name, intervals,
-                   seed, jobs, force, quiet, debug):
+def import_command(program, robot_name, out, jtable, config_dat, targets, free_via, full_speed, limits, payload, job_out,
+                   name, intervals, seed, jobs, force, quiet, debug):
     """Make an existing program faster: read PROGRAM (RC7 .pac with the programs it CALLs, RC8 .pcs,
     KRL .src with its .dat, RAPID .mod) as a job (exact stops end moves, pass points are via points,
     I/O and waits stay in order), plan it, and write the new program for the same controller into
     DIR with import-report.txt and plan.json: per move and in total the old program's predicted
-    time, the new one's and the planned time.
+    time, the new one's at the old program's speeds and at 100 %, and the planned time. The new
+    program keeps each move's speed and stop (DENSO @0 / @E) unless --full-speed.
 
     \b
     Examples:
@@ -58,12 +64,13 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
     from pathlib import Path
 
     from gen2pac.errors import UserError
-    from gen2pac.job.file import dump_job
+    from gen2pac.job.file import WRITTEN_MARK, dump_job, written_by_gen2pac
     from gen2pac.model.robot import load_robot
     from gen2pac.output.folder import check_destination, write_folder
     from gen2pac.planning.runner import total_units
     from gen2pac.targets.source import skipped_summary
-    from gen2pac.workflow.importer import read_import, run_import, table_lines
+    from gen2pac.workflow.import_report import table_lines
+    from gen2pac.workflow.importer import read_import, read_summary, run_import
 
     out_path = Path(out)
     check_destination(out_path, force)
@@ -73,21 +80,22 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
             raise UserError(f"--job-out {job_out!r} is a folder; give a file name such as cell.toml")
         if job_path.exists() and not force:
             raise UserError(f"--job-out {job_out!r} exists; add --force to replace it, or give another file")
+        if job_path.exists() and not written_by_gen2pac(job_path):
+            raise UserError(f"--job-out {job_out!r} exists and gen2pac did not write it (its first line is not "
+                            f"{WRITTEN_MARK!r}); --force replaces only job files gen2pac wrote: give another file")
         if not job_path.parent.exists():
             raise UserError(f"--job-out {job_out!r}: folder {str(job_path.parent)!r} does not exist")
+    from gen2pac.job.checks import make_payload
+
+    mass = None if payload is None else make_payload(payload, None, None).mass  # a bad value: one line, exit 2
     robot = load_robot(name=robot_name)
     skipped_targets: list[str] = []
     imp = read_import(program, robot, jtable=jtable, config_dat=config_dat, targets=targets, free_via=free_via,
-                      name=name, seed=seed, intervals=intervals, skipped_targets=skipped_targets, limits=limits)
+                      name=name, seed=seed, intervals=intervals, skipped_targets=skipped_targets, limits=limits,
+                      payload=mass, full_speed=full_speed)
     job = imp.job
     if not quiet:
-        n_via = sum(len(leg.vias) for leg in job.legs)
-        n_act = sum(len(leg.actions) for leg in job.legs)
-        others = [Path(f).name for f in imp.files[1:]]
-        click.echo(f"read {Path(program).name}{' (+ ' + ', '.join(others) + ')' if others else ''}: "
-                   f"{len(job.legs)} move{'s' if len(job.legs) != 1 else ''}, {n_via} via point"
-                   f"{'s' if n_via != 1 else ''}, {n_act} action{'s' if n_act != 1 else ''}; predicted "
-                   f"{imp.prediction.cycle_s:.3f} s as written", err=True)
+        click.echo(read_summary(imp), err=True)
         if imp.skipped:
             click.echo(f"  {skipped_summary(imp.skipped)}", err=True)
         for line in skipped_targets + imp.notes:
@@ -100,6 +108,7 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
         files, comparison = run_import(imp, jobs=jobs)
     job_text = None
     if job_path is not None:
+        job = imp.job  # with the J-table numbers the import chose
         job_text = dump_job(job, f"the job gen2pac import read from {', '.join(imp.files)}\n"
                                  f"edit it and plan again: gen2pac plan --job {job_path.name} --out DIR")
     write_folder(out_path, files, force)

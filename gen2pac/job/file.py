@@ -73,6 +73,16 @@ JOB_SCHEMA = Table((
                                        "for an input (`on` defaults to true), `{ wait_s = t }` waits t s; `name` "
                                        "gives a number its ABB signal name"),
         *_PAYLOAD_KEYS,
+        Key("speed_pct", Number(minimum=1.0, maximum=100.0, unit="%"), doc="the move's speed at most, % of the "
+                                                                          "controller's 100 % (default 100; the "
+                                                                          "plan is slowed down to it)"),
+        Key("accel_pct", Number(minimum=1.0, maximum=100.0, unit="%"), doc="its acceleration at most, % (default "
+                                                                          "100)"),
+        Key("settle", Bool(), doc="DENSO: false ends the move when the command arrives (@0) instead of after the "
+                                  "encoder check (@E, default true)"),
+        Key("motion_speeds", List(List(Number(minimum=1.0, maximum=100.0, unit="%"), length=2)),
+            doc="per motion (to each via point, then to `to`) its [speed %, acceleration %], one more than "
+                "`via` has (gen2pac import keeps a program's; default: speed_pct / accel_pct for all)"),
     ))), required=True, doc="The moves, in program order."),
     Key("planner", Table((
         Key("intervals", Integer(minimum=3), doc="time intervals N per move segment (N + 1 node points); default "
@@ -99,6 +109,10 @@ JOB_SCHEMA = Table((
                                         "(every planned node with @P; default true; as --no-path-program; not "
                                         "written when the J-table holds the waypoints only or it would equal the "
                                         "chosen program)"),
+        Key("inline_forms", List(Integer(minimum=0), length=2), doc="kuka-krc4: write the PTP program's motions as "
+                                                                    "the pendant's inline forms with this [tool, base] "
+                                                                    "(gen2pac import keeps a program's; default: "
+                                                                    "plain PTP)"),
     )), doc="How the programs are written."),
 ))
 
@@ -266,7 +280,14 @@ def load_job(path: str | Path, *, robot_override=None, targets: tuple[str, ...] 
         leg = Leg(start=q, goal=goal, start_deg=points.deg[cur_name], goal_deg=points.deg[mv["to"]],
                   vias=tuple(vias), via_deg=tuple(points.deg[v] for v in via_names), index=i, payload=payload,
                   actions=tuple(_action(path, f"{key}.after[{k}]", a) for k, a in enumerate(mv.get("after", []))),
-                  start_name=cur_name, goal_name=mv["to"], via_names=tuple(via_names))
+                  start_name=cur_name, goal_name=mv["to"], via_names=tuple(via_names),
+                  speed_pct=float(mv.get("speed_pct", 100.0)), accel_pct=float(mv.get("accel_pct", 100.0)),
+                  settle=bool(mv.get("settle", True)),
+                  motion_speeds=tuple((float(v), float(a)) for v, a in mv.get("motion_speeds", [])))
+        if leg.motion_speeds and len(leg.motion_speeds) != len(vias) + 1:
+            _fail(path, f"{key}.motion_speeds", f"{len(leg.motion_speeds)} motions for {len(vias)} via point"
+                                                f"{'s' if len(vias) != 1 else ''}; give {len(vias) + 1} (one per via "
+                                                "point, then the goal)")
         try:
             check_leg(leg, robot)
         except UserError as exc:
@@ -307,7 +328,8 @@ def load_job(path: str | Path, *, robot_override=None, targets: tuple[str, ...] 
               start_index=pg.get("start_index", 10), degrees_csv=bool(pg.get("degrees_csv", False)),
               controller_params=params, path_tolerance_deg=float(pg.get("path_tolerance_deg", 1.0)),
               point_table={n: points.deg[n] for n in points.deg}, source=str(path), report=bool(pg.get("report", True)),
-              limits_mode=pl.get("limits", "controller"), path_program=bool(pg.get("path_program", True)))
+              limits_mode=pl.get("limits", "controller"), path_program=bool(pg.get("path_program", True)),
+              inline_forms=None if "inline_forms" not in pg else tuple(int(x) for x in pg["inline_forms"]))
     job, note = keep_limits(job)
     return job, warnings + ([note] if note else [])
 
@@ -334,11 +356,26 @@ def _action_toml(a: Action) -> str:
     return "{ " + ", ".join(parts) + " }"
 
 
+# the first line of every job file gen2pac writes (a TOML comment: the loader ignores it); ``--force``
+# replaces only a file that begins with it
+WRITTEN_MARK = "# written by gen2pac: --force may replace this file"
+
+
+def written_by_gen2pac(path: str | Path) -> bool:
+    """Whether the file at ``path`` begins with :data:`WRITTEN_MARK` (a job file gen2pac wrote)."""
+    try:
+        with open(path, "rb") as f:
+            first = f.readline(len(WRITTEN_MARK) + 2)
+    except OSError:
+        return False
+    return first.rstrip(b"\r\n") == WRITTEN_MARK.encode("ascii")
+
+
 def dump_job(job: Job, header: str = "") -> str:
     """A job file (JOB_SCHEMA's keys) that :func:`load_job` reads back into ``job``'s moves: every
-    named point as controller degrees (``point_table``), the moves with their via points and
-    actions, the robot, name, targets and seed."""
-    lines = [f"# {h}" for h in header.splitlines()] + [
+    named point as controller degrees (``point_table``), the moves with their via points, actions
+    and payloads, the robot, name, targets and seed; the first line is :data:`WRITTEN_MARK`."""
+    lines = [WRITTEN_MARK] + [f"# {h}" for h in header.splitlines()] + [
         f"robot = {_toml_value(job.robot.name)}", f"name = {_toml_value(job.name)}"]
     if job.title:
         lines.append(f"title = {_toml_value(job.title)}")
@@ -353,14 +390,26 @@ def dump_job(job: Job, header: str = "") -> str:
     planner += [] if job.limits_mode == "controller" else [f"limits = {_toml_value(job.limits_mode)}"]
     if planner:
         lines += ["", "[planner]", *planner]
-    if not job.path_program:
-        lines += ["", "[program]", "path_program = false"]
+    program = [] if job.start_index == 10 else [f"start_index = {job.start_index}"]
+    program += [] if job.path_program else ["path_program = false"]
+    program += [] if job.inline_forms is None else [f"inline_forms = [{job.inline_forms[0]}, {job.inline_forms[1]}]"]
+    if program:
+        lines += ["", "[program]", *program]
+    carried = 0.0
     for leg in job.legs:
         lines += ["", "[[moves]]", f"to = {_toml_value(leg.goal_name)}"]
+        if leg.payload.mass != carried:  # the mass only: what gen2pac import sets (--payload)
+            lines.append(f"payload_kg = {_toml_value(leg.payload.mass)}")
+            carried = leg.payload.mass
         if leg.via_names:
             lines.append(f"via = [{', '.join(_toml_value(v) for v in leg.via_names)}]")
         if leg.actions:
             lines.append(f"after = [{', '.join(_action_toml(a) for a in leg.actions)}]")
+        lines += [f"{k} = {_toml_value(v)}" for k, v, default in (("speed_pct", leg.speed_pct, 100.0),
+                  ("accel_pct", leg.accel_pct, 100.0), ("settle", leg.settle, True)) if v != default]
+        if leg.motion_speeds:
+            lines.append("motion_speeds = [" + ", ".join(f"[{_toml_value(v)}, {_toml_value(a)}]"
+                                                         for v, a in leg.motion_speeds) + "]")
     return "\n".join(lines) + "\n"
 
 

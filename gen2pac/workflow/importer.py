@@ -22,6 +22,10 @@ import numpy as np
 from gen2pac.errors import UserError
 from gen2pac.targets.source import KEEP_DECLARATION, ReadAction, ReadMotion, ReadSetting, Skipped
 from gen2pac.types import Job, Leg, default_settings
+from gen2pac.targets.program import slow_down
+from gen2pac.workflow.import_style import inline_forms, unsuffixed
+from gen2pac.workflow.import_vias import many_vias_warning
+from gen2pac.workflow.import_speeds import FULL, leg_speed, motion_list, motion_speeds, speed_notes, with_speeds
 
 _NAME_OK = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 SAME_DEG = 1e-6  # two targets closer than this on every joint are the same point
@@ -38,6 +42,9 @@ class ImportedLeg:
     lines: tuple[int, ...]
     files: tuple[str, ...]
     action_records: tuple[int, ...] = ()
+    records: tuple[int, ...] = ()  # the prediction rows of its motions
+    speed: tuple[float, float] = (100.0, 100.0)  # the programmer's speed and acceleration % (import_speeds)
+    motion_speeds: tuple = ()  # per motion, where they differ (Leg.motion_speeds)
 
 
 @dataclass
@@ -55,7 +62,10 @@ class Imported:
     skipped: list[Skipped]
     replaced: list[tuple[str, int, str]]
     notes: list[str] = field(default_factory=list)
-    before_first: list[tuple[str, int, str]] = field(default_factory=list)  # actions before the first move
+    # actions before the first move: (file, line, text, whether after the first motion)
+    before_first: list[tuple[str, int, str, bool]] = field(default_factory=list)
+    vias_read: int = 0  # the program's pass points that became via points (before --free-via)
+    full_speed: bool = False  # the new program at 100 % (--full-speed), not at the old program's speeds
 
     @property
     def files(self) -> list[str]:
@@ -126,8 +136,9 @@ def build_legs(steps: list, robot, free_via: bool, notes: list[str], cache: dict
                   vias=tuple(v.q for v in path), via_deg=tuple(names.deg[names.name(v)] for v in path),
                   index=len(legs), start_name=sname, goal_name=gname, via_names=tuple(names.name(v) for v in path))
         motions = [*vias, goal]
+        leg = replace(leg, settle=goal.settle)
         legs.append(ImportedLeg(leg, motions[0].record, goal.record, tuple(m.line for m in motions),
-                                tuple(str(m.file) for m in motions)))
+                                tuple(str(m.file) for m in motions), records=tuple(m.record for m in motions)))
         here, vias, actions = goal, [], []
 
     def same(a, b) -> bool:
@@ -135,13 +146,14 @@ def build_legs(steps: list, robot, free_via: bool, notes: list[str], cache: dict
 
     for st in steps:
         if isinstance(st, ReadSetting):
-            replaced.append((str(st.file), st.line, "the new program sets its own speeds and accelerations"))
+            replaced.append((str(st.file), st.line, "the new program writes each motion's speed and acceleration (the old "
+                             "program's, or 100 % with --full-speed)"))
             continue
         if isinstance(st, ReadAction):
             if st.note:
                 notes.append(f"{_where(st)}: {_line_text(st.file, st.line, cache)!r}: {st.note}")
             if start is None:
-                before_first.append((str(st.file), st.line, _line_text(st.file, st.line, cache)))
+                before_first.append((str(st.file), st.line, _line_text(st.file, st.line, cache), False))
                 continue
             if vias:  # a job's actions follow an exact stop
                 last = vias.pop()
@@ -149,8 +161,8 @@ def build_legs(steps: list, robot, free_via: bool, notes: list[str], cache: dict
                              f"{_line_text(st.file, st.line, cache)!r} becomes an exact stop (a job's actions follow "
                              "a move's exact stop)")
                 close(replace(last, exact=True))
-            if not legs:
-                before_first.append((str(st.file), st.line, _line_text(st.file, st.line, cache)))
+            if not legs:  # between the first motion (the start) and the first move: after the start
+                before_first.append((str(st.file), st.line, _line_text(st.file, st.line, cache), True))
                 continue
             legs[-1].leg = replace(legs[-1].leg, actions=legs[-1].leg.actions + (st.action,))
             legs[-1].action_records += (st.record,)
@@ -213,11 +225,13 @@ def collinear_vias(leg: Leg, tol_deg: float = 1e-3) -> bool:
 def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, targets: tuple[str, ...] = (),
                 free_via: bool = False, name: str | None = None, seed: int = 1, method: str = "timeopt",
                 intervals: int | None = None, skipped_targets: list[str] | None = None,
-                limits: str = "controller") -> Imported:
+                limits: str = "controller", payload: float | None = None, full_speed: bool = False) -> Imported:
     """Read the program at ``path`` into a Job for ``robot`` (module docstring); ``limits``: which
-    limits the plan keeps (job.checks.keep_limits)."""
+    limits the plan keeps (job.checks.keep_limits); ``payload``: the mass every move carries, kg
+    (``--payload``; a program's payload cannot be read: 0 kg without it, said so in the notes);
+    ``full_speed``: the new program at 100 % instead of the old program's speeds (import_speeds.py)."""
     from gen2pac.execution.params import load_params
-    from gen2pac.job.checks import check_leg
+    from gen2pac.job.checks import check_leg, make_payload
     from gen2pac.targets import resolve_targets
     from gen2pac.targets.registry import family_named, source_target
     from gen2pac.workflow.simulate import predict, read_program
@@ -238,13 +252,34 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
     notes = [f"note: {n}" for n in getattr(prog, "notes", [])]
     cache: dict = {}
     legs, point_deg, replaced, before_first = build_legs(steps, robot, free_via, notes, cache)
+    vias_read = sum(len(il.lines) - 1 for il in legs)  # a move's lines: its pass points and its goal
+    notes.append(_payload_note(robot, payload))
+    speeds = motion_speeds(prediction, robot, params)
+    unkept = {m.record for m in steps if isinstance(m, ReadMotion) and not m.speed_kept and m.record in speeds}
+    if any(speeds[r] != FULL for r in unkept):
+        notes.append("note: the program's speed data limit the TCP speed, not a % of the axes' speed the new program "
+                     "could keep: the new program moves at 100 % (--full-speed is the default for this language)")
+    speeds = {r: v for r, v in speeds.items() if r not in unkept}
     for il in legs:
+        il.speed = leg_speed(speeds, il.records)
+        il.motion_speeds = motion_list(speeds, il.records, len(il.leg.vias))
+        if not full_speed:
+            il.leg = with_speeds([il.leg], [il.speed], [il.motion_speeds])[0]
+    notes += speed_notes([il.leg for il in legs], [il.speed for il in legs], full_speed)
+    for il in legs:
+        if payload is not None:
+            il.leg = replace(il.leg, payload=make_payload(payload, None, None))
         try:
             check_leg(il.leg, robot)
         except UserError as exc:
             raise UserError(f"{il.files[-1]}:{il.lines[-1]}: {exc}") from None
+    warn = many_vias_warning([il.leg for il in legs], free_via)
+    if warn:
+        notes.append(warn)
     tgts = resolve_targets(tuple(targets), src_target, robot, skipped_targets)
     job_name = name or getattr(prog, "name", None) or path.stem
+    if name is None:
+        job_name = unsuffixed(job_name, tgts, path, notes)
     n = intervals_for(method, legs, intervals)
     if n != default_settings(method).intervals and intervals is None:
         notes.append(f"note: the planner takes {n} intervals per segment (the longest move has "
@@ -255,7 +290,8 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
                          f"{k + 1} lie on the straight joint-space line from {il.leg.start_name} to "
                          f"{il.leg.goal_name}, which one PTP move follows anyway: --free-via lets the planner drop "
                          "them")
-    job = Job(robot=robot, legs=tuple(il.leg for il in legs), name=job_name,
+    inline = inline_forms(getattr(prog, "skipped", []), notes)
+    job = Job(robot=robot, legs=tuple(il.leg for il in legs), name=job_name, inline_forms=inline,
               title=f"{job_name}: re-planned by gen2pac import", method=method, seed=seed,
               settings=replace(default_settings(method), intervals=n), targets=tuple(t.name for t in tgts),
               controller_params=params, point_table=dict(point_deg), source=str(path), limits_mode=limits)
@@ -265,7 +301,36 @@ def read_import(path: str | Path, robot, *, jtable=None, config_dat=None, target
     if jtable is not None and hasattr(prog, "files"):
         prog.files.append(str(jtable))
     skipped = list(getattr(prog, "skipped", []))
-    return Imported(job, family, src_target, prog, prediction, legs, skipped, replaced, notes, before_first)
+    return Imported(job, family, src_target, prog, prediction, legs, skipped, replaced, notes, before_first,
+                    vias_read, full_speed)
+
+
+def read_summary(imp: Imported) -> str:
+    """The line ``import`` prints once the program is read: moves, via points (as read; with
+    ``--free-via`` left to the planner), actions and the old program's predicted time."""
+    job = imp.job
+    n_act = sum(len(leg.actions) for leg in job.legs)
+    others = [Path(f).name for f in imp.files[1:]]
+    n_via = sum(len(leg.vias) for leg in job.legs)
+    via = f"{imp.vias_read} via point{'s' if imp.vias_read != 1 else ''}"
+    if imp.vias_read != n_via:
+        via += " (--free-via: left to the planner)"
+    return (f"read {Path(imp.files[0]).name}{' (+ ' + ', '.join(others) + ')' if others else ''}: "
+            f"{len(job.legs)} move{'s' if len(job.legs) != 1 else ''}, {via}, {n_act} action"
+            f"{'s' if n_act != 1 else ''}; predicted {imp.prediction.cycle_s:.3f} s as written")
+
+
+def _payload_note(robot, payload: float | None) -> str:
+    """What the import plans as the payload, one line: a program's payload (a mass in its comments,
+    a load setting) is not read."""
+    from gen2pac.job.checks import check_payload, make_payload
+
+    if payload is None:
+        return ("note: the payload is planned as 0 kg: gen2pac cannot read a payload from a program (its comments, "
+                "its load data); --payload KG sets the mass every move carries")
+    warn = check_payload(robot, make_payload(payload, None, None))
+    return (f"note: every move is planned carrying {payload:g} kg (--payload; the program's own payload is not read)"
+            + (f"; {warn}" if warn else ""))
 
 
 # ------------------------------------------------------------------------------ before / after
@@ -307,6 +372,7 @@ def placements(imp: Imported, steps: list) -> tuple[dict, list[tuple[Skipped, ob
     see targets/<family>/keep.py), the kept lines with their position and a note, and the lines
     not carried over with why."""
     counted = [s.statement for s in steps if isinstance(s, (ReadMotion, ReadAction))]
+    start = next(s.record for s in steps if isinstance(s, ReadMotion))  # the first motion: the start point
     placed: dict = {}
     kept, not_kept = [], []
     for s in imp.skipped:
@@ -319,8 +385,10 @@ def placements(imp: Imported, steps: list) -> tuple[dict, list[tuple[Skipped, ob
                    else "top" if s.after < 0 else "decl")
         else:
             r = sum(1 for i in counted if i < s.after)
-            if r <= 1:
+            if r <= start:
                 pos = "before"
+            elif r - 1 < imp.legs[0].first:  # after the start motion, before the first move
+                pos = "start"
             else:
                 k = max(i for i, il in enumerate(imp.legs) if il.first <= r - 1)
                 pos = ("after", k)
@@ -328,10 +396,12 @@ def placements(imp: Imported, steps: list) -> tuple[dict, list[tuple[Skipped, ob
                     note = f"moved from inside move {k + 1} to after its exact stop at {imp.legs[k].leg.goal_name}"
         placed.setdefault(pos, []).append(s.text)
         kept.append((s, pos, note))
-    for file, line, text in imp.before_first:
-        placed.setdefault("before", []).append(text)
-        kept.append((Skipped(file, line, text, "I/O before the first move"), "before",
-                     "an action before the first move: kept before the move to the start point"))
+    for file, line, text, after_start in imp.before_first:
+        pos = "start" if after_start else "before"
+        placed.setdefault(pos, []).append(text)
+        kept.append((Skipped(file, line, text, "I/O before the first move"), pos,
+                     "an action before the first move: kept " + ("after" if after_start else "before")
+                     + " the move to the start point"))
     return placed, kept, not_kept
 
 
@@ -345,6 +415,51 @@ def _carry(files: dict, target: str, name: str, placed: dict, legs: int):
     if fam.carry is None:
         return files, [text for texts in placed.values() for text in texts]
     return fam.carry(files, TARGETS[target].folder, name, placed, legs)
+
+
+def used_numbers(program) -> set[int]:
+    """The point variable numbers an old program uses (its J variables: assigned, in its J-table
+    program or moved to), which a new program must not overwrite."""
+    return {int(k) for k in (getattr(program, "points", None) or {}) if isinstance(k, int)}
+
+
+def _numbered(imp: Imported, plans) -> Job:
+    """The job with its first J-table number moved past the numbers the old program uses, for
+    targets whose points are numbered controller variables (DENSO J: global, shared by every
+    program on the controller); says which numbers in the notes (import-report.txt)."""
+    from gen2pac.targets import TARGETS
+    from gen2pac.targets.program import free_start, table_size
+
+    job = imp.job
+    tops = [TARGETS[t].max_point_number for t in job.targets if TARGETS[t].max_point_number is not None]
+    used = used_numbers(imp.program)
+    if not tops or not used:
+        return job
+    top = min(tops)
+    nodes = table_size(job.points, [len(p.trajectory.node_q) for p in plans])
+    ways = table_size(None, [len(p.nodes.via_index) + 2 for p in plans])
+    mine = f"J{min(used)}..J{max(used)}" if len(used) > 1 else f"J{min(used)}"
+    for rows in (nodes, ways):
+        s = free_start(used, rows, top, job.start_index)
+        if s is not None:
+            imp.notes.append(f"note: the new J-table is J{s}..J{s + rows - 1}, numbers the old program does not use "
+                             f"(it uses {mine}; J variables are the controller's, shared by its programs: others may "
+                             "use more)")
+            return replace(job, start_index=s)
+    imp.notes.append(f"note: no {nodes} J variables up to J{top} are free of the old program's ({mine}): the new "
+                     f"J-table J{job.start_index}.. overwrites some of them; run the new program on its own")
+    return job
+
+
+def _new_times(files: dict[str, bytes], plan: dict, main: str, program: str, job) -> tuple[float, list[float]]:
+    """The new program's predicted cycle and per-move times, read back from ``files`` (per move from
+    plan.json where the program cannot be mapped onto the legs)."""
+    from gen2pac.workflow.plan import job_params
+
+    pred, legs = read_back(files, main, program, job.robot.physics_only(), job_params(job), job.legs)
+    if legs is None:
+        legs = [leg["predicted_s"] for leg in plan["execution"][main]["programs"][program]["legs"]]
+    return pred.cycle_s, legs
 
 
 def read_back(files: dict[str, bytes], target: str, program: str, robot, params, job_legs):
@@ -376,13 +491,14 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
     set the times side by side: the folder's files and the comparison (also in plan.json's
     ``import``)."""
     from gen2pac.output.folder import plan_json
-    from gen2pac.workflow.plan import job_params, plan_job, render
+    from gen2pac.workflow.plan import plan_job, render
 
     from gen2pac.targets import TARGETS
     from gen2pac.targets.registry import reader_folders
 
     job = imp.job
     plans = plan_job(job, progress=progress, jobs=jobs)
+    job = imp.job = _numbered(imp, plans)
     files, plan = render(job, plans)
     steps = family_steps(imp.family, imp.program, job.robot.physics_only())
     placed, kept, not_kept = placements(imp, steps)
@@ -396,13 +512,20 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
          and TARGETS[t].folder in readable), None)
     old_legs = leg_times(imp.prediction, [(il.first, il.goal) for il in imp.legs])
     new_total, new_legs, program = None, None, None
+    other_total, other_legs = None, None
     if main is not None:
         program = plan["execution"][main]["program"]
-        pred, new_legs = read_back(files, main, program, job.robot.physics_only(), job_params(job), job.legs)
-        new_total = pred.cycle_s
-        if new_legs is None:
-            pe = plan["execution"][main]["programs"][program]["legs"]
-            new_legs = [leg["predicted_s"] for leg in pe]
+        new_total, new_legs = _new_times(files, plan, main, program, job)
+        other = with_speeds(job.legs, [FULL] * len(imp.legs)) if not imp.full_speed else \
+            with_speeds(job.legs, [il.speed for il in imp.legs], [il.motion_speeds for il in imp.legs])
+        if other != job.legs:  # the same program at the other speeds: what the speed alone buys
+            o_job = replace(job, legs=other)
+            o_files, o_plan = render(o_job, [replace(p, leg=leg) for p, leg in zip(plans, other)])
+            other_total, other_legs = _new_times(o_files, o_plan, main, program, o_job)
+        else:
+            other_total, other_legs = new_total, new_legs
+    same = (other_total, other_legs) if imp.full_speed else (new_total, new_legs)
+    full = (new_total, new_legs) if imp.full_speed else (other_total, other_legs)
     moves = []
     for k, (il, p) in enumerate(zip(imp.legs, plans)):
         leg = il.leg
@@ -411,24 +534,33 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
             "lines": [f"{Path(f).name}:{ln}" for f, ln in zip(il.files, il.lines)],
             "old_predicted_s": round(old_legs[k], 6),
             "new_predicted_s": None if new_legs is None else round(new_legs[k], 6),
-            "planned_s": round(float(p.trajectory.duration), 6),
+            "same_speed_predicted_s": None if same[1] is None else round(same[1][k], 6),
+            "full_speed_predicted_s": None if full[1] is None else round(full[1][k], 6),
+            "speed_pct": il.speed[0], "accel_pct": il.speed[1],
+            "planned_s": round(float(p.trajectory.duration) * slow_down(leg), 6),
             "actions": len(leg.actions),
         })
-    for m in moves:
+    for m, il in zip(moves, imp.legs):
         if m["new_predicted_s"] is not None and m["new_predicted_s"] > m["old_predicted_s"] + 1e-6:
+            slow = il.leg.speed_pct < 100 or il.leg.accel_pct < 100
+            why = (f"the new move keeps the old motions' speeds, its plan the slowest of them ({il.leg.speed_pct:g} %; "
+                   "--full-speed: 100 %), or " if slow else "")
             imp.notes.append(f"move {m['move']} ({m['from']} -> {m['to']}) is predicted slower than in the old program "
-                             f"({m['new_predicted_s']:.3f} s against {m['old_predicted_s']:.3f} s): the new program "
-                             "ends every move with an exact stop that settles (@E, fine, exact PTP), the old one did "
-                             "not; the cycle is what counts")
+                             f"({m['new_predicted_s']:.3f} s against {m['old_predicted_s']:.3f} s): {why}the new "
+                             "program ends the move with an exact stop where the old one passed; the cycle is what "
+                             "counts")
     comparison = {
         "source": imp.files, "family": imp.family, "target": main, "program": program,
         "moves": moves,
         "total": {"old_predicted_s": round(imp.prediction.cycle_s, 6),
                   "new_predicted_s": None if new_total is None else round(new_total, 6),
+                  "same_speed_predicted_s": None if same[0] is None else round(same[0], 6),
+                  "full_speed_predicted_s": None if full[0] is None else round(full[0], 6),
                   "planned_s": plan["cycle"]["planned_s"]},
+        "full_speed": imp.full_speed,
         "targets": {t: e["predicted_s"] for t, e in plan["execution"].items()},
-        "kept": [{"file": s.file, "line": s.line, "text": s.text, "where": pos if isinstance(pos, str) else
-                  f"after move {pos[1] + 1}", "note": note} for s, pos, note in kept if s.text not in left],
+        "kept": [{"file": s.file, "line": s.line, "text": s.text, "where": "after the start point" if pos == "start"
+                  else pos if isinstance(pos, str) else f"after move {pos[1] + 1}", "note": note} for s, pos, note in kept if s.text not in left],
         "not_carried_over": [{"file": s.file, "line": s.line, "text": s.text, "why": why} for s, why in not_kept]
         + [{"file": f, "line": ln, "text": _line_text(f, ln, {}), "why": why} for f, ln, why in imp.replaced]
         + [{"file": s.file, "line": s.line, "text": s.text,
@@ -441,51 +573,7 @@ def run_import(imp: Imported, *, jobs: int | None = 1, progress=None) -> tuple[d
     }
     plan["import"] = comparison
     files["plan.json"] = plan_json(plan)
+    from gen2pac.workflow.import_report import report_text
+
     files["import-report.txt"] = report_text(imp, comparison).encode("ascii", "replace")
     return files, comparison
-
-
-def table_lines(comparison: dict) -> list[str]:
-    """The before/after table: per move and in total."""
-    tgt = comparison["target"] or "-"
-    rows = [f"  {'move':>4}  {'from -> to':<34} {'old s':>8} {'new s':>8} {'planned s':>10}",]
-    for m in comparison["moves"]:
-        via = f" ({len(m['via'])} via)" if m["via"] else ""
-        what = f"{m['from']} -> {m['to']}{via}"
-        new = "-" if m["new_predicted_s"] is None else f"{m['new_predicted_s']:.3f}"
-        rows.append(f"  {m['move']:>4}  {what[:34]:<34} {m['old_predicted_s']:8.3f} {new:>8} {m['planned_s']:10.3f}")
-    t = comparison["total"]
-    new = "-" if t["new_predicted_s"] is None else f"{t['new_predicted_s']:.3f}"
-    rows.append(f"  {'total':>4}  {'cycle (moves and actions)':<34} {t['old_predicted_s']:8.3f} {new:>8} "
-                f"{t['planned_s']:10.3f}")
-    rows.insert(0, f"  old: the program read, new: gen2pac's {comparison['program'] or ''} ({tgt}), both predicted by "
-                   f"gen2pac's virtual controller ({'ESTIMATED' if comparison['parameters_estimated'] else 'given'} "
-                   f"parameters); planned: the {comparison.get('planned_limits', 'physics model')}")
-    return rows
-
-
-def report_text(imp: Imported, c: dict) -> str:
-    """import-report.txt: what was read, the before/after table, and every line of the old program
-    that is not a move or an action: kept (where) or not carried over (why)."""
-    job = imp.job
-    out = [f"gen2pac import: {', '.join(imp.files)}", f"robot {job.robot.name}; new program {job.name} for "
-           f"{', '.join(job.targets)}", ""]
-    n_via = sum(len(il.leg.vias) for il in imp.legs)
-    n_act = sum(len(il.leg.actions) for il in imp.legs)
-    out.append(f"read: {len(imp.legs)} move{'s' if len(imp.legs) != 1 else ''} from {imp.legs[0].leg.start_name} "
-               f"({n_via} via point{'s' if n_via != 1 else ''}, {n_act} action{'s' if n_act != 1 else ''})")
-    for m in c["moves"]:
-        via = f" via {', '.join(m['via'])}" if m["via"] else ""
-        out.append(f"  move {m['move']}: {m['from']} -> {m['to']}{via}  ({', '.join(m['lines'])})")
-    out += ["", "before / after:"] + table_lines(c)
-    if len(c["targets"]) > 1:
-        out.append("  predicted per target: " + ", ".join(f"{t} {v:.3f} s" for t, v in c["targets"].items()))
-    out += ["", f"kept verbatim in the new program ({len(c['kept'])} lines):"]
-    out += [f"  {Path(k['file']).name}:{k['line']}: {k['text'].splitlines()[0][:90]}  -> {k['where']}"
-            + (f" ({k['note']})" if k["note"] else "") for k in c["kept"]] or ["  none"]
-    out += ["", f"not carried over ({len(c['not_carried_over'])} lines):"]
-    out += [f"  {Path(k['file']).name}:{k['line']}: {k['text'].splitlines()[0][:90] if k['text'] else ''}  -- {k['why']}"
-            for k in c["not_carried_over"]] or ["  none"]
-    if c["notes"]:
-        out += ["", "notes:"] + [f"  {n}" for n in c["notes"]]
-    return "\n".join(out) + "\n"

@@ -34,6 +34,7 @@ from gen2pac.targets.choice import (Candidate, EmitOptions, LegChoice, ProgramCh
 from gen2pac.execution.engine import PathDistance
 from gen2pac.targets.denso import controller, path_name
 from gen2pac.targets.denso.read import PacMove, PacProgram, PacSetting, PacWait
+from gen2pac.targets.program import cap_at
 
 
 def points_table(program, decimals: int = 3) -> dict[int, tuple[float, ...]]:
@@ -42,22 +43,29 @@ def points_table(program, decimals: int = 3) -> dict[int, tuple[float, ...]]:
 
 
 def _speed(program, leg, nodes: tuple[int, ...], i: int, rule: str) -> int:
+    cap = cap_at(leg, nodes[i])[0]  # the motion's 100 %: the programmer's speed where gen2pac import kept it
     if rule == "100":
-        return 100
+        return cap
     segs = leg.segments[nodes[i - 1]: nodes[i]]
-    return max(s.speed_pct for s in segs)
+    return min(cap, max(s.speed_pct for s in segs))
 
 
 def leg_moves(program, leg, cand: Candidate) -> list[PacMove]:
-    """The candidate's MOVE statements for ``leg`` (after its start), ``@E`` at the goal; the naive
-    program passes its via points with ``@P``."""
+    """The candidate's MOVE statements for ``leg`` (after its start), ``@E`` at the goal (``@0``
+    where the leg's stop does not settle, ProgramLeg.settle); the naive program passes its via
+    points with ``@P``. A motion whose speed implies more acceleration than the leg's cap (S= sets
+    it to S^2 / 100 %) carries ``ACCEL=`` / ``DECEL=`` at the cap."""
     nums = [program.points[leg.points[k]].number for k in cand.nodes]
     mode = "P" if cand.naive else cand.variant.get("mode", "P")
     rule = cand.variant.get("speed", "100")
+    stop = "E" if leg.settle else "0"
     out = []
     for i in range(1, len(nums)):
         last = i == len(nums) - 1
-        out.append(PacMove("E" if last else mode, nums[i], _speed(program, leg, cand.nodes, i, rule)))
+        s = _speed(program, leg, cand.nodes, i, rule)
+        cap_a = cap_at(leg, cand.nodes[i])[1]
+        acc = None if s * s / 100.0 <= cap_a else cap_a
+        out.append(PacMove(stop if last else mode, nums[i], s, acc, acc))
     return out
 
 
@@ -187,6 +195,7 @@ def _body(choice: ProgramChoice) -> list[dict]:
             comment = "to the start point, exact stop" if k == 0 else \
                 times + (", goal: exact stop" if k == last_move else (", exact stop" if st.mode == "E" else ""))
             body.append({"kind": "move", "mode": st.mode, "num": str(st.number), "speed": str(st.speed),
+                         "accel": "" if st.accel is None else str(st.accel),
                          "comment": comment})
         elif st.kind == "DELAY":
             body.append({"kind": "delay", "ms": fmt(st.ms, 0), "comment": times})
@@ -215,7 +224,10 @@ def context_extra(target: Target, program, ctx: dict, choices: tuple[ProgramChoi
               "predicted": f"{chosen.repeat_s:.4f}"}]
     left_out = dict(chosen.not_written).get(path_name(program.name))
     out = {"body": _body(chosen), "x": execution_context(chosen, program.duration_s), "path_program": path is not None,
-           "times": times, "path_left_out": left_out or ""}
+           "times": times, "path_left_out": left_out or "",
+           "kept_speeds": any((leg.speed_cap_pct, leg.accel_cap_pct) != (100, 100) for leg in program.legs),
+           "stop_note": "" if all(leg.settle for leg in program.legs) else
+           " (@0, no encoder check, where the old program stopped with @0)"}
     if path is not None:
         times.append({"program": path.name, "file": path.name + suffix,
                       "description": f"the plan in the thesis's form: {path.points} planned nodes with @P at S=100 "

@@ -27,6 +27,7 @@ from gen2pac.errors import UserError
 from gen2pac.targets.base import Target, execution_context, fmt, safe_text, six_axes
 from gen2pac.targets.choice import Candidate, EmitOptions, ProgramChoice, chains, choose_leg, leg_note, naive_candidate
 from gen2pac.targets.kuka import controller
+from gen2pac.targets.program import cap_at
 from gen2pac.targets.kuka.read import KrlAxes, KrlProgram, KrlPtp, KrlSetting, KrlSpline, KrlSptp, KrlWait
 
 KUKA_CPTP_PCT = 50  # $APO.CPTP of C_PTP pass points: blending starts at most a quarter of a motion before its point
@@ -74,7 +75,13 @@ def _planned(leg, nodes, i) -> tuple[int, int]:
     segs = leg.segments[nodes[i - 1]: nodes[i]]
     vel = max(s.speed_pct for s in segs)
     accs = [x for s in segs for x in (s.accel_pct, s.decel_pct) if x is not None]
-    return vel, (max(accs) if accs else 100)
+    cap_v, cap_a = cap_at(leg, nodes[i])
+    return min(vel, cap_v), min(max(accs) if accs else 100, cap_a)
+
+
+def _caps(leg) -> tuple[int, int]:
+    """The leg's 100 %: the programmer's $VEL_AXIS / $ACC_AXIS where gen2pac import kept them."""
+    return int(leg.speed_cap_pct), int(leg.accel_cap_pct)
 
 
 def ptp_moves(program, leg, cand: Candidate) -> list:
@@ -83,7 +90,8 @@ def ptp_moves(program, leg, cand: Candidate) -> list:
     names = [point_name(program, leg.points[k]) for k in cand.nodes]
     out = []
     for i in range(1, len(names)):
-        vel, acc = (100, 100) if cand.variant.get("speed", "100") == "100" else _planned(leg, cand.nodes, i)
+        vel, acc = cap_at(leg, cand.nodes[i]) if cand.variant.get("speed", "100") == "100" else \
+            _planned(leg, cand.nodes, i)
         out += _axes(vel, acc)
         out.append(KrlPtp(names[i], None if i == len(names) - 1 else "C_PTP"))
     return out
@@ -140,8 +148,12 @@ def _choose_one(program, options: EmitOptions, spline: bool) -> ProgramChoice:
     def source(stmts) -> KrlProgram:
         return KrlProgram(name=name, points=table, statements=list(stmts))
 
-    def leg_stmts(leg, cand):
-        return [spline_block(program, leg, cand)] if spline else ptp_moves(program, leg, cand)
+    capped = any(_caps(leg) != (100, 100) for leg in program.legs)
+
+    def leg_stmts(leg, cand):  # a spline block moves at the $VEL_AXIS / $ACC_AXIS before it
+        if not spline:
+            return ptp_moves(program, leg, cand)
+        return (_axes(*_caps(leg)) if capped else []) + [spline_block(program, leg, cand)]
 
     legs = []
     for leg in program.legs:
@@ -178,9 +190,25 @@ def _axis_lines(items) -> dict:
             "acc": [{"i": str(s.axis), "v": fmt(s.value, 0)} for s in items if s.kind == "ACC"]}
 
 
-def _body(choice: ProgramChoice) -> list[dict]:
-    """The program's items after BAS / $APO: per motion its axis settings and PTP, per spline block
-    its segments, the I/O and waits; notes before each leg; predicted times as comments."""
+def inline_form(st: KrlPtp, axes: list, k: int, tool_base: tuple[int, int]) -> dict:
+    """A classic PTP motion as the pendant's inline form (fold): point ``P<n>`` of ``XP<n>``, its
+    PDAT number ``k``, the speed and acceleration of its axis settings (the same on every axis),
+    ``C_PTP`` or exact; its .dat lines (FDAT with the tool and base, PDAT with VEL, ACC and
+    APO_DIST = KUKA_CPTP_PCT, as ``$APO.CPTP``: the virtual controller times it as the plain PTP)."""
+    vel = next(fmt(a.value, 0) for a in axes if a.kind == "VEL")
+    acc = next(fmt(a.value, 0) for a in axes if a.kind == "ACC")
+    p = st.point[1:]  # XP14 -> P14
+    tool, base = tool_base
+    return {"p": p, "cont": " CONT" if st.blend else "", "c": st.blend or "", "vel": vel, "pdat": f"PDAT{k}",
+            "tool": str(tool), "base": str(base),
+            "dat": [f"DECL FDAT F{p}={{TOOL_NO {tool},BASE_NO {base},IPO_FRAME #BASE,POINT2[] \" \"}}",
+                    f"DECL PDAT PPDAT{k}={{VEL {vel}.000,ACC {acc}.000,APO_DIST {KUKA_CPTP_PCT}.000,APO_MODE #CPTP}}"]}
+
+
+def _body(choice: ProgramChoice, inline: tuple[int, int] | None = None) -> list[dict]:
+    """The program's items after BAS / $APO: per motion its axis settings and PTP (``inline``: as an
+    inline form with this tool and base), per spline block its segments, the I/O and waits; notes
+    before each leg; predicted times as comments."""
     records = iter(choice.prediction.motions)
     notes = dict(choice.notes)
     out, pending = [], []
@@ -195,6 +223,8 @@ def _body(choice: ProgramChoice) -> list[dict]:
         if pending and not isinstance(st, (KrlPtp, KrlSpline)):
             raise UserError("kuka-krc4: axis settings must precede a motion (a bug; report it)")
         axes = _axis_lines(pending)
+        fold = inline_form(st, pending, 1 + sum(1 for o in out if o.get("fold")), inline) \
+            if inline is not None and isinstance(st, KrlPtp) else None
         pending = []
         if isinstance(st, KrlPtp):
             rec = next(records)
@@ -202,7 +232,7 @@ def _body(choice: ProgramChoice) -> list[dict]:
             comment = f"to the start point {st.point}, exact stop" if first else \
                 f"{st.point}: {fmt(rec.start_s, 3)} -> {fmt(rec.end_s, 3)} s predicted" + ("" if st.blend else ", exact stop")
             out.append({"kind": "ptp", **axes, "point": st.point, "blend": f" {st.blend}" if st.blend else "",
-                        "comment": comment})
+                        "comment": comment, "fold": fold})
         elif isinstance(st, KrlSpline):
             recs = [next(records) for _ in st.segments]
             timed = st.timed_from is not None
@@ -236,11 +266,14 @@ def context_extra(target: Target, program, ctx: dict, choices: tuple) -> dict:
         for p, vals in zip(program.points, axes6)
     ]
     ptp, spl = choices
+    ptp_body = _body(ptp, program.inline_forms)
+    inline_dat = list(dict.fromkeys(line for o in ptp_body if o.get("fold") for line in o["fold"]["dat"]))
     return {
+        "inline_dat": inline_dat,
         "spline_name": f"{program.name}_S",
         "kuka_points": points,
         "cptp": str(KUKA_CPTP_PCT),
-        "ptp_body": _body(ptp),
+        "ptp_body": ptp_body,
         "spline_body": _body(spl),
         "x": execution_context(ptp, program.duration_s),
         "xs": execution_context(spl, program.duration_s),

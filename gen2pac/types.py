@@ -131,6 +131,13 @@ class Action:
         return self.seconds
 
 
+def whole_pct(pct: float) -> int:
+    """A programmer's speed % as the programs write it: whole %, rounded down, within 1..100."""
+    import math
+
+    return int(max(1, min(100, math.floor(float(pct) + 1e-9))))
+
+
 @dataclass(frozen=True)
 class Leg:
     """One move between two exact stops: rest at ``start``, rest at ``goal``, passing exactly
@@ -168,6 +175,16 @@ class Leg:
     accel_pct: float = 100.0
     settle: bool = True
     motion_speeds: tuple[tuple[float, float], ...] = ()
+
+    @property
+    def slowdown(self) -> float:
+        """The factor k >= 1 the leg's planned times are stretched by to keep its :attr:`speed_pct`
+        and :attr:`accel_pct` (whole %, rounded down, at least 1): speeds scale by 1/k,
+        accelerations by 1/k^2 (targets.program builds its motions with it, planning.plan.at_leg_speed
+        the trajectory)."""
+        import math
+
+        return max(100.0 / whole_pct(self.speed_pct), math.sqrt(100.0 / whole_pct(self.accel_pct)))
 
     @property
     def waypoints(self) -> list[np.ndarray]:

@@ -58,6 +58,21 @@ def plan(
     return Plan(leg, method, seed, settings, nodes, traj)
 
 
+def at_leg_speed(robot: Robot, plan_: Plan, dt: float) -> Plan:
+    """The plan as it runs at its leg's speed (Leg.slowdown: the programmer's speed % kept by
+    ``gen2pac import`` or a job file's ``speed_pct``): the same path, every time k times longer,
+    checked again (retime.slowed); the plan itself at 100 %."""
+    k = plan_.leg.slowdown
+    if k <= 1.0:
+        return plan_
+    from gen2pac.planning.retime import slowed
+
+    nodes = plan_.nodes
+    via_t = np.asarray(plan_.trajectory.node_t)[list(nodes.via_index)] if nodes.via_index else ()
+    traj = slowed(leg_robot(robot, plan_.leg), plan_.trajectory, k, dt, via_t)
+    return replace(plan_, nodes=replace(nodes, t=np.asarray(nodes.t) * k), trajectory=traj)
+
+
 def physics_only_duration(robot: Robot, nodes: NodePath, dt: float) -> float | None:
     """The planned path re-timed under the physics model's limits alone (what the controller's
     command limits cost on this path), s; None if that re-timing fails."""

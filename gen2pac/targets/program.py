@@ -27,7 +27,7 @@ from gen2pac import __version__
 from gen2pac.errors import UserError
 from gen2pac.model.robot import Robot
 from gen2pac.execution.params import limits_summary
-from gen2pac.types import Job, LimitUse, Plan, Point, Program, ProgramLeg, Provenance, Segment, Trajectory
+from gen2pac.types import Job, LimitUse, Plan, Point, Program, ProgramLeg, Provenance, Segment, Trajectory, whole_pct
 
 APPROACH_SPEED_PCT = 20  # speed of the exact move to the first point (the robot may stand anywhere)
 
@@ -80,8 +80,7 @@ def check_numbering(points: int | None, start_number: int, n_rows: int, max_numb
         )
 
 
-def _whole(pct: float) -> int:
-    return int(max(1, min(100, math.floor(float(pct) + 1e-9))))
+_whole = whole_pct
 
 
 def caps(leg) -> tuple[int, int]:
@@ -104,8 +103,7 @@ def cap_at(leg, node: int) -> tuple[int, int]:
 def slow_down(leg) -> float:
     """The factor k >= 1 a leg's planned times are stretched by to stay within its :func:`caps`:
     speeds scale by 1/k, accelerations by 1/k^2."""
-    v, a = caps(leg)
-    return max(100.0 / v, math.sqrt(100.0 / a))
+    return leg.slowdown
 
 
 def free_start(used, rows: int, max_number: int, preferred: int) -> int | None:

@@ -68,5 +68,5 @@ def speed_notes(legs, speeds, full_speed: bool) -> list[str]:
                      for k, v, a in slow[:6]) + (f" and {len(slow) - 6} more" if len(slow) > 6 else "")
     if full_speed:
         return [f"note: --full-speed: the new program moves at 100 %; the old program's speeds were {what}"]
-    return [f"note: the new program keeps the old program's speeds: {what} (the plan slowed down to them; "
-            "trajectory.csv and report.html show it at 100 %; --full-speed moves at 100 %)"]
+    return [f"note: the new program keeps the old program's speeds: {what} (the plan slowed down to them, "
+            "in the programs, trajectory.csv, plan.json and the report; --full-speed moves at 100 %)"]

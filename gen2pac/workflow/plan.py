@@ -57,6 +57,7 @@ def render_files(job: Job, plans: Sequence[Plan]) -> dict[str, bytes]:
 def render(job: Job, plans: Sequence[Plan]) -> tuple[dict[str, bytes], dict]:
     """Every output file of the job ({relative path: bytes}) and the plan.json content."""
     from gen2pac.planning.cycle import cycle_trajectory
+    from gen2pac.planning.plan import at_leg_speed
     from gen2pac.output.folder import plan_json, trajectory_csv
     from gen2pac.output.planjson import plan_dict
 
@@ -65,6 +66,9 @@ def render(job: Job, plans: Sequence[Plan]) -> tuple[dict[str, bytes], dict]:
         check_name(tg, job.name)
     program = build_program(job, plans, max_number=max_point_number(targets))
     choices = choose_programs(job, program, targets)
+    # what runs: a leg kept at the programmer's speed (Leg.speed_pct) slowed to it, so that
+    # trajectory.csv, plan.json and the report show the motion the programs command
+    plans = tuple(at_leg_speed(job.robot, p, job.dt) for p in plans)
     cycle = cycle_trajectory(job.robot, plans, job.dt)
     files: dict[str, bytes] = {}
     for tg in targets:

@@ -275,6 +275,8 @@ def test_the_new_program_keeps_the_speeds_and_the_table_splits_the_gain(vs):
              if ln.strip().startswith("MOVE")][1:]
     assert moves and all(m.endswith(("S=50", "S=20")) or "S=" in m and int(m.split("S=")[1]) <= 50 for m in moves)
     assert moves[-1].endswith("S=20") and any(m.startswith("MOVE P, @0 ") for m in moves)
+    path = files["denso-rc7/SLOWP_PATH.pac"].decode("ascii")  # its header: at what speed it passes the nodes
+    assert "@P at each move's kept speed (the old program's)" in path and "at S=100" not in path
     t = c["total"]
     assert t["new_predicted_s"] == t["same_speed_predicted_s"] > t["full_speed_predicted_s"] + 1.0
     # the plan slowed down to the programmer's 20 %: speeds by 5, times by 5

@@ -229,8 +229,10 @@ def context_extra(target: Target, program, ctx: dict, choices: tuple[ProgramChoi
            "stop_note": "" if all(leg.settle for leg in program.legs) else
            " (@0, no encoder check, where the old program stopped with @0)"}
     if path is not None:
+        at = "each move's kept speed (the old program's)" if out["kept_speeds"] else "S=100"
+        out["path_speed"] = at
         times.append({"program": path.name, "file": path.name + suffix,
-                      "description": f"the plan in the thesis's form: {path.points} planned nodes with @P at S=100 "
+                      "description": f"the plan in the thesis's form: {path.points} planned nodes with @P at {at} "
                                      "and @E at the goal",
                       "predicted": f"{path.repeat_s:.4f}"})
         out.update(path_name=path.name, path_body=_body(path), xp=execution_context(path, program.duration_s))

@@ -144,6 +144,9 @@ def test_in_process_run_matches_the_separate_processes(runs, tmp_path):
 
 
 def test_one_blas_thread_pins_and_restores():
+    import scipy.linalg  # noqa: F401  (one_blas_thread loads scipy's OpenBLAS too: find it here as well)
+    import scipy.optimize  # noqa: F401
+
     from gen2pac.planning.blas import _controls, one_blas_thread
 
     controls = _controls()

@@ -444,3 +444,15 @@ def test_each_error_class_reaches_the_user_as_one_line_and_its_exit_code(tmp_pat
     monkeypatch.setattr("gen2pac.planning.timeopt.run_timeopt", raising)
     line = error_line(plan(tmp_path), code, f"a {cls.__name__} from the planner")
     assert line == f"error: a {cls.__name__} from the planner" and not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("name", sorted(main.commands))
+def test_every_command_accepts_debug(name):
+    """The README: `--debug` shows the traceback, whatever the command."""
+    assert "--debug" in [opt for p in main.commands[name].params for opt in p.opts], name
+
+
+def test_targets_with_debug_lists_the_targets():
+    r = invoke("targets", "--debug")
+    assert r.exit_code == 0, r.output
+    assert all(t in r.stdout for t in TARGETS)

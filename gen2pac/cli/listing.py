@@ -61,7 +61,9 @@ def command_limits_line(robot) -> str:
 
 
 @click.command()
-def targets():
+@click.option("--debug", is_flag=True, help="Show tracebacks.")
+@handle_errors
+def targets(debug):
     """List the controller outputs (--target values), with the package that provides each; a
     plug-in that could not be loaded is listed as broken, in one line."""
     from gen2pac.targets.registry import broken, registry

@@ -6,6 +6,8 @@
   or a solver failed.
 - :class:`ControllerError` (exit 4): a controller or the connection to it failed (gen2pac stream).
 - :class:`StreamInterrupted` (exit 130): Ctrl-C while streaming, after the safe shutdown.
+- :class:`Terminated` (exit 143, 128 + SIGTERM): SIGTERM, raised where the command is, as Ctrl-C's
+  KeyboardInterrupt is (it is one), so the same clean-up runs.
 """
 
 from __future__ import annotations
@@ -48,3 +50,9 @@ class StreamInterrupted(Gen2pacError):
     """The user pressed Ctrl-C (SIGINT); exit code 130 as for any interrupted command."""
 
     exit_code = 130
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (``kill PID``), raised in the command like Ctrl-C's KeyboardInterrupt; exit code 143."""
+
+    exit_code = 143

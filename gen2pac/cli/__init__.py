@@ -4,19 +4,25 @@ imports cli."""
 
 from __future__ import annotations
 
-import click
+import sys
 
-from gen2pac import __version__
-from gen2pac.cli.calibrate import calibrate
-from gen2pac.cli.import_ import import_command
-from gen2pac.cli.common import EXIT_PLANNING, EXIT_USER, handle_errors  # noqa: F401  (the names cli had)
-from gen2pac.cli.listing import robots, targets
-from gen2pac.cli.plan import plan, summary_lines  # noqa: F401
-from gen2pac.cli.simulate import simulate
-from gen2pac.cli.stream import stream_command
+try:  # Ctrl-C while the command line loads: the same one line as later, not a traceback
+    import click
+
+    from gen2pac import __version__
+    from gen2pac.cli.calibrate import calibrate
+    from gen2pac.cli.import_ import import_command
+    from gen2pac.cli.common import EXIT_PLANNING, EXIT_USER, Commands, handle_errors  # noqa: F401  (the names cli had)
+    from gen2pac.cli.listing import robots, targets
+    from gen2pac.cli.plan import plan, summary_lines  # noqa: F401
+    from gen2pac.cli.simulate import simulate
+    from gen2pac.cli.stream import stream_command
+except KeyboardInterrupt:
+    sys.stderr.write("error: interrupted; nothing was written\n")
+    sys.exit(130)
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
+@click.group(cls=Commands, context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
 @click.version_option(__version__, prog_name="gen2pac")
 def main() -> None:
     """gen2pac: time-optimal robot moves on the acceleration parameterisation of Bezak's thesis

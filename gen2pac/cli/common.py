@@ -1,9 +1,13 @@
-"""What every command shares: one-line errors with exit codes (handle_errors)."""
+"""What every command shares: one-line errors with exit codes (handle_errors), Ctrl-C and SIGTERM
+ending a command with one line too."""
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import signal
 import sys
+import threading
 import traceback
 
 import click
@@ -17,6 +21,49 @@ def _one_line(text: str) -> str:
     return " ".join(part.strip() for part in str(text).splitlines() if part.strip())
 
 
+def _interrupt_in(exc: BaseException | None) -> KeyboardInterrupt | None:
+    """The Ctrl-C (or SIGTERM) behind ``exc``: itself, or the one a library turned into its own
+    error (an extension module interrupted while it loads raises ImportError from it)."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return None
+
+
+def exit_interrupted(interrupt: KeyboardInterrupt) -> None:
+    """The one line and exit code of Ctrl-C (130) or SIGTERM (143). The command ends here: a
+    second Ctrl-C (or a SIGTERM) must not cut it short with a traceback, so both are held from
+    now on, never delivered (the process exits)."""
+    from gen2pac.errors import Terminated
+
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    if isinstance(interrupt, Terminated):
+        click.echo("error: terminated (SIGTERM); nothing was written", err=True)
+        sys.exit(Terminated.exit_code)
+    click.echo("error: interrupted; nothing was written", err=True)
+    sys.exit(130)
+
+
+class Commands(click.Group):
+    """The gen2pac group: Ctrl-C while the command line is read (before a command's own
+    handle_errors) ends as it does inside a command, not in click's "Aborted!" and exit 1."""
+
+    def make_context(self, *args, **kwargs):
+        try:
+            return super().make_context(*args, **kwargs)
+        except KeyboardInterrupt as exc:
+            exit_interrupted(exc)
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt as exc:
+            exit_interrupted(exc)
+
+
 def _fail(exc: BaseException, debug: bool) -> None:
     from gen2pac.errors import Gen2pacError
 
@@ -25,22 +72,50 @@ def _fail(exc: BaseException, debug: bool) -> None:
     if isinstance(exc, Gen2pacError):
         click.echo(f"error: {_one_line(exc)}", err=True)
         sys.exit(exc.exit_code)
-    if isinstance(exc, KeyboardInterrupt):
-        click.echo("error: interrupted; nothing was written", err=True)
-        sys.exit(130)
+    interrupt = _interrupt_in(exc)
+    if interrupt is not None:
+        exit_interrupted(interrupt)
     click.echo(f"error: internal error ({type(exc).__name__}: {_one_line(exc)}); rerun with --debug and report it",
                err=True)
     sys.exit(3)
 
 
+# the stream stops on its own terms (a safe shutdown on Ctrl-C, targets/denso/stream/session.py);
+# SIGTERM keeps its default action there
+OWN_SIGNALS = {"stream"}
+
+
+def _raise_terminated(signum, frame):
+    from gen2pac.errors import Terminated
+
+    raise Terminated()
+
+
+@contextlib.contextmanager
+def _sigterm_raises():
+    """SIGTERM raises gen2pac.errors.Terminated (a KeyboardInterrupt) while the command runs, so
+    it ends as Ctrl-C does: its clean-up (the worker processes, a half-written folder) runs."""
+    ctx = click.get_current_context(silent=True)
+    if threading.current_thread() is not threading.main_thread() or (ctx and ctx.info_name in OWN_SIGNALS):
+        yield
+        return
+    old = signal.signal(signal.SIGTERM, _raise_terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
 def handle_errors(fn):
-    """Map gen2pac errors to one line on stderr and an exit code (2 input, 1 planning)."""
+    """Map gen2pac errors to one line on stderr and an exit code (2 input, 1 planning, 130 Ctrl-C,
+    143 SIGTERM)."""
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         debug = bool(kwargs.get("debug"))
         try:
-            return fn(*args, **kwargs)
+            with _sigterm_raises():
+                return fn(*args, **kwargs)
         except click.exceptions.Exit:
             raise
         except click.ClickException:

@@ -33,16 +33,12 @@ def leg_seed(seed: int, index: int):
     return seed if index == 0 else [seed, index]
 
 
-def _plan_one(args) -> Plan:
+def _plan_one(job: Job, k: int) -> Plan:
     from gen2pac.planning.plan import plan
 
-    job, k = args
+    os.environ["GEN2PAC_JOBS"] = "1"  # in a pool worker: the pool keeps the cores busy, no second fork per leg
     leg = job.legs[k]
     return plan(job.robot, leg, job.method, job.settings, leg_seed(job.seed, leg.index), job.dt)
-
-
-def _worker_init() -> None:
-    os.environ["GEN2PAC_JOBS"] = "1"  # the pool keeps the cores busy: no second fork per leg
 
 
 def _fork_ok() -> bool:
@@ -53,7 +49,8 @@ def _fork_ok() -> bool:
 
 def plan_legs(job: Job, jobs: int | None = None, progress: Callable[[int], None] | None = None) -> tuple[Plan, ...]:
     """Every leg of ``job``, in job order. ``progress(k)`` counts the planner's generations: as
-    the planner advances (here), or a leg's worth as each leg finishes (in the pool)."""
+    the planner advances (here), or a leg's worth as each leg finishes (in the pool). The pool's
+    workers end with this call, an interrupt included (planning/forked.py)."""
     from gen2pac.planning.plan import plan
 
     n = len(job.legs)
@@ -61,25 +58,13 @@ def plan_legs(job: Job, jobs: int | None = None, progress: Callable[[int], None]
     if jobs <= 1 or n <= 1 or not _fork_ok():
         return tuple(plan(job.robot, leg, job.method, job.settings, leg_seed(job.seed, leg.index), job.dt, progress)
                      for leg in job.legs)
-    import multiprocessing as mp
+    from gen2pac.planning.forked import map_ordered
 
-    ctx = mp.get_context("fork")
-    for stream in (sys.stdout, sys.stderr):  # else the workers would flush the parent's buffers too
-        stream.flush()
-    out: list[Plan] = []
-    pool = ctx.Pool(min(jobs, n), initializer=_worker_init)
-    try:
-        for res in pool.imap(_plan_one, [(job, k) for k in range(n)]):
-            out.append(res)
-            if progress is not None:
-                progress(job.settings.generations)
-        pool.close()
-    except BaseException:
-        pool.terminate()
-        raise
-    finally:
-        pool.join()
-    return tuple(out)
+    def done(k: int, res: Plan) -> None:
+        if progress is not None:
+            progress(job.settings.generations)
+
+    return tuple(map_ordered(lambda k: _plan_one(job, k), list(range(n)), min(jobs, n), done))
 
 
 def total_units(job: Job) -> int:

@@ -139,38 +139,19 @@ def run_both(in_child: Callable[[], dict], here: Callable[[], dict]) -> tuple[di
     Both functions are deterministic and independent, so the results are the same as running them
     one after the other, which is what happens with one core (or GEN2PAC_JOBS=1, or no fork).
     If the child fails for any reason, ``in_child`` is run again here, so an error in it surfaces
-    as it would serially. The child is always ended before this returns, Ctrl-C included."""
-    import multiprocessing as mp
-    import sys
+    as it would serially. The child is always ended before this returns, Ctrl-C included; it ignores
+    Ctrl-C itself (planning/forked.py)."""
+    from gen2pac.planning.forked import workers
 
     if not _fork_available():
         return in_child(), here()
-    ctx = mp.get_context("fork")
-    receiver, sender = ctx.Pipe(duplex=False)
-
-    def target() -> None:
-        try:
-            sender.send(("ok", in_child()))
-        except BaseException as exc:  # reported to the parent, which re-runs the branch itself
-            sender.send(("error", repr(exc)))
-
-    for stream in (sys.stdout, sys.stderr):  # else the child would flush the parent's buffers too
-        stream.flush()
-    proc = ctx.Process(target=target, daemon=True)
-    proc.start()
-    sender.close()
-    try:
+    with workers(1, lambda _: in_child()) as (child,):
+        child.submit(None)
         mine = here()
         try:
-            status, theirs = receiver.recv()
-        except EOFError:
-            status, theirs = "error", "the worker process ended without a result"
-        proc.join()
-    finally:
-        receiver.close()
-        if proc.is_alive():
-            proc.terminate()
-            proc.join()
-    if status != "ok":
+            theirs, failed = child.result(), False
+        except Exception:  # noqa: BLE001 - the branch is run again here, where its error surfaces as it would serially
+            theirs, failed = None, True
+    if failed:
         theirs = in_child()
     return theirs, mine

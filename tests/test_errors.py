@@ -456,3 +456,45 @@ def test_targets_with_debug_lists_the_targets():
     r = invoke("targets", "--debug")
     assert r.exit_code == 0, r.output
     assert all(t in r.stdout for t in TARGETS)
+
+
+# ---------------------------------------------------------------------------- binary files
+PNG = b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x00\x10" + bytes(range(256)) * 4  # not UTF-8, NUL bytes
+
+
+def test_binary_controller_params_is_one_line_naming_the_file(tmp_path, no_planning):
+    bad = tmp_path / "controller.toml"
+    bad.write_bytes(PNG)
+    line = error_line(plan(tmp_path, "--controller-params", str(bad)), 2, "--controller-params", str(bad),
+                      "not a text file", "TOML")
+    assert "\\x" not in line and "internal error" not in line
+
+
+def test_controller_params_not_utf8_is_one_line_naming_the_file(tmp_path, no_planning):
+    bad = tmp_path / "controller.toml"
+    bad.write_bytes("[controller]\n# réglé\n".encode("latin-1"))
+    error_line(plan(tmp_path, "--controller-params", str(bad)), 2, "--controller-params", str(bad), "not UTF-8",
+               "byte 0xe9", "TOML")
+
+
+@pytest.mark.parametrize("data", [PNG, b"program,file,description,predicted_s,measured_s\nA,a.pac,x,1.0,\x001.2\n"])
+def test_binary_times_csv_is_one_line_naming_the_file(tmp_path, data):
+    bad = tmp_path / "times.csv"
+    bad.write_bytes(data)
+    line = error_line(invoke("calibrate", "--robot", "vs6556g", "--fit", str(bad)), 2, "--fit", str(bad),
+                      "not a text file", "times.csv")
+    assert "\\x" not in line
+
+
+ELF = b"\x7fELF\x02\x01\x01" + b"\x00" * 9 + b"\x03\x00>\x00" + bytes(range(256)) * 2
+
+
+@pytest.mark.parametrize("name, robot, language", [("MOTION.pac", "vs6556g", "DENSO"), ("cell.pcs", "vs6556g", "DENSO"),
+                                                   ("pick.src", "kr6r900", "KRL"), ("Module1.mod", "irb120", "RAPID")])
+@pytest.mark.parametrize("command", ["simulate", "import"])
+def test_a_binary_program_is_named_not_echoed(tmp_path, no_planning, name, robot, language, command):
+    prog = tmp_path / name
+    prog.write_bytes(ELF)
+    args = ["--out", str(tmp_path / "out")] if command == "import" else []
+    line = error_line(invoke(command, str(prog), "--robot", robot, *args), 2, str(prog), "not a text file", language)
+    assert "\\x" not in line and "ELF" not in line

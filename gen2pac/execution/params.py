@@ -225,11 +225,12 @@ def load_params(robot: Robot, override: str | Path | None = None) -> ControllerP
     params = robot_params(robot)
     if override is None:
         return params
+    from gen2pac.textfile import read_text
+
     path = Path(override)
+    text = read_text(path, "a TOML file with a [controller] table (gen2pac calibrate writes one)", "--controller-params")
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise UserError(f"--controller-params {str(path)!r}: cannot read it ({exc.strerror or exc})") from None
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise UserError(f"--controller-params {str(path)!r} is not valid TOML: {exc}") from None
     table = data.get("controller", data)

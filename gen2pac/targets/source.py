@@ -59,13 +59,19 @@ def skipped_summary(skipped) -> str:
     return f"skipped: {n} line{'s' if n != 1 else ''} ({parts}); they change no motion"
 
 
-def read_bytes(path: str | Path) -> bytes:
-    """The file's bytes, or a UserError naming it and why it cannot be read."""
+def read_bytes(path: str | Path, expected: str | None = None) -> bytes:
+    """The file's bytes, or a UserError naming it and why it cannot be read; with ``expected``
+    (what the file should be, e.g. "a KUKA KRL program"), one also if it is not text at all."""
+    from gen2pac.textfile import check_text
+
     p = Path(path)
     try:
-        return p.read_bytes()
+        data = p.read_bytes()
     except OSError as exc:
         raise UserError(f"{str(p)!r}: cannot read ({exc.strerror or exc})") from None
+    if expected is not None:
+        check_text(data, repr(str(p)), expected)
+    return data
 
 
 def find_beside(path: Path, name: str, suffix: str) -> Path | None:

@@ -38,11 +38,10 @@ def row_target(row: dict) -> str:
 def read_times(path: str | Path) -> list[dict]:
     """The rows of a times.csv with a measured time; each row's ``path`` is its file, relative to
     the times.csv's folder (or absolute)."""
+    from gen2pac.textfile import read_text
+
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise UserError(f"--fit {str(p)!r}: cannot read it ({exc.strerror or exc})") from None
+    text = read_text(p, "the times.csv of a calibration set (gen2pac calibrate --out writes it)", "--fit")
     reader = csv.DictReader(io.StringIO(text))
     if reader.fieldnames is None or not set(TIMES_HEADER) <= set(reader.fieldnames):
         raise UserError(f"{p}: not a gen2pac times.csv; its header must hold {', '.join(TIMES_HEADER)}")

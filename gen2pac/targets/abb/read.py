@@ -413,4 +413,4 @@ def _inline(routines: dict, name: str, where: str, used: set, stack: tuple) -> t
 
 
 def read_rapid_file(path: str | Path) -> RapidModule:
-    return read_rapid(read_bytes(path), str(path))
+    return read_rapid(read_bytes(path, "an ABB RAPID module"), str(path))

@@ -54,7 +54,7 @@ def read_jtable(path: str | Path) -> dict[str, dict[int, tuple[float, ...]]]:
     if p.suffix.lower() not in (".csv", ".txt"):
         raise UserError(f"--jtable {str(p)!r}: give a J-table program (.pac, .pcs) or a table (.csv) with a No column "
                         "and J1..J6 (or X, Y, Z, RX, RY, RZ, FIG) columns")
-    raw = read_bytes(p)
+    raw = read_bytes(p, "a J-table (.csv)")
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:

@@ -495,7 +495,7 @@ def resolve_calls(prog: PacProgram, load: Callable[[str], PacProgram | None], _s
 
 
 def read_pac_file(path: str | Path) -> PacProgram:
-    return read_pac(read_bytes(path), filename=str(path))
+    return read_pac(read_bytes(path, "a DENSO PAC / PacScript program"), filename=str(path))
 
 
 def read_pac_project(files: Mapping[str, str | bytes], main: str) -> PacProgram:

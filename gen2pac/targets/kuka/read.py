@@ -577,12 +577,12 @@ def read_krl_file(path: str | Path, config_dat: str | Path | None = None) -> Krl
 
     def load_file(q: Path) -> KrlProgram:
         dat = find_beside(q, q.stem, ".dat")
-        src = read_src(read_bytes(q), str(q))
+        src = read_src(read_bytes(q, "a KUKA KRL program (.src)"), str(q))
         if dat is None and any(getattr(m, "axes", None) is None and str(getattr(m, "point", "")).upper() != "XHOME"
                                for m in src.motions):
             raise UserError(f"{q}: {q.stem}.dat not found beside it in {str(q.parent)!r}; a KRL program's points are "
                             "in the .dat of the same name: copy it next to the .src")
-        return _with_dat(src, None if dat is None else read_dat(read_bytes(dat), str(dat)), None if dat is None else str(dat))
+        return _with_dat(src, None if dat is None else read_dat(read_bytes(dat, "a KUKA KRL data list (.dat)"), str(dat)), None if dat is None else str(dat))
 
     def load(name: str) -> KrlProgram | None:
         q = find_beside(p, name, ".src")
@@ -593,7 +593,7 @@ def read_krl_file(path: str | Path, config_dat: str | Path | None = None) -> Krl
     _uncalled(prog, top.local_defs)
     config = None
     if config_dat is not None:
-        config = read_dat(read_bytes(config_dat), str(config_dat), lenient=True)
+        config = read_dat(read_bytes(config_dat, "a KUKA KRL data list ($config.dat)"), str(config_dat), lenient=True)
         if not config.points:
             raise UserError(f"--config-dat {str(config_dat)!r}: declares no E6AXIS / AXIS point (XHOME ...)")
     _home(prog, config, None if config_dat is None else str(config_dat))

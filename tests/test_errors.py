@@ -173,12 +173,17 @@ from urdf_snippets import INERTIAL, URDF  # noqa: E402
         (URDF.format(inertial=INERTIAL, effort=""),
          ("joint 'j1' has no effort", "0 or missing means the torque limit is unknown, not zero", "robot.toml")),
         (URDF.format(inertial=INERTIAL, effort='effort="-5"'), ("negative effort",)),
+        (URDF.format(inertial=INERTIAL, effort='effort="10"').replace('<child link="l1"/>', '<child link="l2"/>'),
+         ("l2",)),
+        (URDF.format(inertial=INERTIAL, effort='effort="10"').replace('<limit lower="-1" upper="1"', '<limit upper="1"'),
+         ()),
     ],
 )
 def test_bad_urdf(tmp_path, no_planning, text, needles):
+    """Every URDF error names the file (issue 24: some did not)."""
     p = tmp_path / "user.urdf"
     p.write_text(text)
-    error_line(plan(tmp_path, "--start", "0", "--goal", "10", robot=("--urdf", str(p))), 2, *needles)
+    error_line(plan(tmp_path, "--start", "0", "--goal", "10", robot=("--urdf", str(p))), 2, "user.urdf", *needles)
 
 
 def test_missing_urdf_file(tmp_path, no_planning):

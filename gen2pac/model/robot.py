@@ -316,7 +316,12 @@ def load_robot(name: str | None = None, urdf: str | Path | None = None, tip: str
         toml_path = folder / "robot.toml"
         meta = read_robot_toml(toml_path) if toml_path.is_file() else {}
     # a user's or a plug-in's URDF is also checked by yourdfpy (the shipped ones by the test suite)
-    return _assemble(folder, urdf_path, meta, validate=name is None or not source.builtin, tip=tip, hold=hold)
+    try:
+        return _assemble(folder, urdf_path, meta, validate=name is None or not source.builtin, tip=tip, hold=hold)
+    except RobotModelError as exc:  # every message names the file it is about
+        if urdf_path.name in str(exc) or str(folder / "robot.toml") in str(exc):
+            raise
+        raise RobotModelError(f"URDF {urdf_path}: {exc}") from None
 
 
 def read_robot_toml(path: Path) -> dict[str, Any]:

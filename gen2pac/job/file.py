@@ -211,6 +211,10 @@ def load_job(path: str | Path, *, robot_override=None, targets: tuple[str, ...] 
 
     path = Path(path)
     data = read_toml(path)
+    needed = [k.name for k in JOB_SCHEMA.keys if k.required] + ["robot", "urdf"]
+    if not any(k in data for k in needed):  # not a job at all: say so, not the first missing key
+        raise JobFileError(f"{path}: {'the file is empty' if not data else 'it holds none of the keys of a job'}; a "
+                           "job needs start, [points] and [[moves]], and robot or urdf (docs/job-files.md)")
     validate(data, JOB_SCHEMA, str(path), error=JobFileError, dotted=True)
     if ("robot" in data) == ("urdf" in data):
         _fail(path, "robot", "give exactly one of robot = \"<shipped name>\" or urdf = \"<file>\" (relative to "

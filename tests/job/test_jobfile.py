@@ -89,6 +89,13 @@ def test_job_file_errors_name_the_file_the_key_path_and_what_is_valid(tmp_path, 
     fails(tmp_path, text, *needles, cls=UserError)
 
 
+@pytest.mark.parametrize("text, what", [("", "the file is empty"), ("\n# a comment only\n\n", "the file is empty"),
+                                        ("[program]\n", "it holds none of the keys of a job")])
+def test_an_empty_job_file_says_so_and_names_the_keys_a_job_needs(tmp_path, text, what):
+    """Issue 24: an empty file gave "missing key 'start'"; the keys a job needs are docs/job-files.md's."""
+    fails(tmp_path, text, what, "start, [points] and [[moves]], and robot or urdf", "docs/job-files.md")
+
+
 def test_a_toml_syntax_error_names_the_line(tmp_path):
     msg = fails(tmp_path, BASE + "[[moves]\nto = 1\n", "TOML syntax error")
     assert re.search(r"line 1[12]", msg), msg

@@ -6,7 +6,7 @@ import math
 
 import click
 
-from gen2pac.cli.common import handle_errors
+from gen2pac.cli.common import handle_errors, write_out
 
 
 @click.command()
@@ -43,7 +43,7 @@ def calibrate(robot_name, urdf, target, out, fit_csv, params_out, controller_par
     from gen2pac.workflow.fit import fit, params_toml, read_times, row_target
     from gen2pac.execution.params import load_params
     from gen2pac.errors import UserError
-    from gen2pac.output.folder import check_destination, write_folder
+    from gen2pac.output.folder import check_destination
     from gen2pac.model.robot import load_robot
 
     if (out is None) == (fit_csv is None):
@@ -58,7 +58,7 @@ def calibrate(robot_name, urdf, target, out, fit_csv, params_out, controller_par
         out_path = Path(out)
         check_destination(out_path, force)
         files = calibration_files(robot, tgt, params, CAL_START_INDEX if start_index is None else start_index)
-        write_folder(out_path, files, force)
+        write_out(out_path, files, force)
         n = sum(1 for k in files if k.startswith(tgt + "/CAL_") and not k.endswith(".dat")
                 and not k.startswith(f"{tgt}/{DRIVER_NAME}."))
         click.echo(f"{robot.name}: wrote {n} calibration programs for {tgt}, the driver {DRIVER_NAME} that runs "

@@ -80,6 +80,14 @@ def _fail(exc: BaseException, debug: bool) -> None:
     sys.exit(3)
 
 
+def write_out(out, files: dict[str, bytes], force: bool) -> None:
+    """output.folder.write_folder, its warnings on stderr (a replaced folder it could not delete)."""
+    from gen2pac.output.folder import write_folder
+
+    for line in write_folder(out, files, force):
+        click.echo(line, err=True)
+
+
 # the stream stops on its own terms (a safe shutdown on Ctrl-C, targets/denso/stream/session.py);
 # SIGTERM keeps its default action there
 OWN_SIGNALS = {"stream"}

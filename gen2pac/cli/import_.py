@@ -7,7 +7,7 @@ import sys
 
 import click
 
-from gen2pac.cli.common import handle_errors
+from gen2pac.cli.common import handle_errors, write_out
 
 
 @click.command("import")
@@ -60,7 +60,7 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
     from gen2pac.errors import UserError
     from gen2pac.job.file import dump_job
     from gen2pac.model.robot import load_robot
-    from gen2pac.output.folder import check_destination, write_folder
+    from gen2pac.output.folder import check_destination
     from gen2pac.planning.runner import total_units
     from gen2pac.targets.source import skipped_summary
     from gen2pac.workflow.importer import read_import, run_import, table_lines
@@ -102,7 +102,7 @@ def import_command(program, robot_name, out, jtable, config_dat, targets, free_v
     if job_path is not None:
         job_text = dump_job(job, f"the job gen2pac import read from {', '.join(imp.files)}\n"
                                  f"edit it and plan again: gen2pac plan --job {job_path.name} --out DIR")
-    write_folder(out_path, files, force)
+    write_out(out_path, files, force)
     if job_text is not None:
         tmp = job_path.with_name(f".{job_path.name}.gen2pac-tmp")
         tmp.write_text(job_text, encoding="utf-8")

@@ -6,7 +6,7 @@ import sys
 
 import click
 
-from gen2pac.cli.common import handle_errors
+from gen2pac.cli.common import handle_errors, write_out
 
 
 @click.command()
@@ -91,7 +91,7 @@ def plan(**opts):
     from click.core import ParameterSource
 
     from gen2pac.job.options import job_from_options
-    from gen2pac.output.folder import check_destination, write_folder
+    from gen2pac.output.folder import check_destination
     from gen2pac.workflow.plan import plan_job, render
     from gen2pac.planning.runner import total_units
 
@@ -112,7 +112,7 @@ def plan(**opts):
     else:
         plans = plan_job(job, jobs=opts["jobs"])
     files, plan_data = render(job, plans)
-    write_folder(out_path, files, opts["force"])
+    write_out(out_path, files, opts["force"])
     for line in notes:  # after planning: a refusal (e.g. of the payload) stays one line
         if line.startswith("warning:") or not quiet:
             click.echo(line, err=True)

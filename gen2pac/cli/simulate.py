@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import click
 
-from gen2pac.cli.common import handle_errors
+from gen2pac.cli.common import handle_errors, write_out
 
 
 @click.command()
@@ -41,7 +41,7 @@ def simulate(path, robot_name, urdf, ext_speed, controller_params, jtable, confi
     import json
     from pathlib import Path
 
-    from gen2pac.output.folder import check_destination, write_folder
+    from gen2pac.output.folder import check_destination
     from gen2pac.workflow.simulate import files_for, simulate as run, table_lines
 
     if out is not None:
@@ -63,5 +63,5 @@ def simulate(path, robot_name, urdf, ext_speed, controller_params, jtable, confi
             click.echo(f"  plan.json predicted {rec['predicted_s']:.3f} s: "
                        + ("the same" if same else f"DIFFERENT from this {s.prediction.cycle_s:.3f} s (edited files?)"))
     if out is not None:
-        write_folder(Path(out), files_for(sims, robot), force)
+        write_out(Path(out), files_for(sims, robot), force)
         click.echo(f"wrote {Path(out)}/")

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 from typing import Callable
@@ -74,18 +75,32 @@ def _free(path: Path) -> Path:
     return cand
 
 
-def _drop_old(old: Path) -> None:
-    """Remove the replaced folder: all of it if gen2pac wrote it, else only if it is (still) empty."""
-    if (old / MARKER).is_file():
-        shutil.rmtree(old, ignore_errors=True)
-    else:
+def _drop_old(old: Path) -> str | None:
+    """Remove the replaced folder: all of it if gen2pac wrote it, else only if it is (still) empty.
+    Why it (or part of it) is still there, or None."""
+    if not (old / MARKER).is_file():
         try:
             old.rmdir()
-        except OSError:
-            pass  # files appeared in it meanwhile: never delete what gen2pac did not write
+        except OSError:  # files appeared in it meanwhile: never delete what gen2pac did not write
+            return "files appeared in it while the new one was written, and gen2pac deletes only what it wrote"
+        return None
+    failed: list[str] = []
+
+    def note(path, exc) -> None:
+        if not failed:
+            failed.append(f"{os.path.relpath(path, old)}: {getattr(exc, 'strerror', None) or exc}")
+
+    if sys.version_info >= (3, 12):
+        shutil.rmtree(old, onexc=lambda func, path, exc: note(path, exc))
+    else:
+        shutil.rmtree(old, onerror=lambda func, path, info: note(path, info[1]))
+    if not old.exists():
+        return None
+    return f"it could not be deleted entirely ({failed[0] if failed else 'it is still there'})"
 
 
-def write_folder(out: Path, files: dict[str, bytes], force: bool, hook: Callable[[str], None] | None = None) -> None:
+def write_folder(out: Path, files: dict[str, bytes], force: bool,
+                 hook: Callable[[str], None] | None = None) -> list[str]:
     """Write ``files`` ({relative path: bytes}) as the folder ``out``, atomically.
 
     The files go into a temporary folder beside ``out``; then an existing ``out`` is renamed aside,
@@ -94,7 +109,9 @@ def write_folder(out: Path, files: dict[str, bytes], force: bool, hook: Callable
     was already renamed aside is put back; what happened is read from the file system, so an
     interrupt between two steps is handled too.
 
-    ``hook(relpath)`` is called before each file is written (tests use it to inject failures)."""
+    ``hook(relpath)`` is called before each file is written (tests use it to inject failures).
+    Returns the warnings to show: the replaced folder, or what is left of it, where it could not
+    be deleted (the new folder is in place), with where it is and why."""
     out = Path(out)
     check_destination(out, force)
     created: list[Path] = []
@@ -144,12 +161,17 @@ def write_folder(out: Path, files: dict[str, bytes], force: bool, hook: Callable
         if old.exists():  # the new folder made it into place before the interrupt
             _drop_old(old)
         raise
+    why = None
     if old.exists():
         try:
-            _drop_old(old)
+            why = _drop_old(old)
         except BaseException:
             _drop_old(old)  # an interrupt while deleting: finish, the new folder is in place
             raise
+    if why is None:
+        return []
+    return [f"warning: --out {str(out)!r}: the new folder is in place; the folder it replaced is left as "
+            f"{str(old)!r}: {why}; delete it by hand"]
 
 
 # ---------------------------------------------------------------------------- common files

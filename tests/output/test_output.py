@@ -336,3 +336,49 @@ def test_cli_force_replaces_a_gen2pac_folder_and_leaves_nothing_else(old_copy):
     assert after != before
     assert sorted({p.split("/")[0] for p in after}) == [MARKER, "denso-rc7", "plan.json", "report.html", "trajectory.csv"]
     assert sorted(os.listdir(out.parent)) == ["project"]
+
+
+def _unlink_refused(monkeypatch, name: str):
+    """os.unlink refuses ``name`` (as for a file on a read-only mount or one held open on Windows)."""
+    real = os.unlink
+
+    def unlink(path, *a, **k):
+        if os.path.basename(path) == name:
+            raise PermissionError(13, "Permission denied")
+        return real(path, *a, **k)
+
+    monkeypatch.setattr(os, "unlink", unlink)
+
+
+def test_an_old_folder_that_cannot_be_deleted_is_named_in_one_warning(old, monkeypatch):
+    """Issue 24: --force that could not delete the old folder left .project.gen2pac-old-<pid> silently."""
+    out, _ = old
+    _unlink_refused(monkeypatch, "x.bin")
+    warnings = write_folder(out, FILES, force=True)
+    monkeypatch.undo()
+    got = tree(out)
+    got.pop(MARKER)
+    assert got == FILES  # the new folder is in place
+    left = strays(out.parent)
+    assert len(left) == 1 and len(warnings) == 1, (left, warnings)
+    w = warnings[0]
+    assert w.startswith("warning: ") and left[0] in w and "keep/deep/x.bin" in w and "Permission denied" in w
+    assert "delete it by hand" in w
+    shutil.rmtree(out.parent / left[0])
+
+
+def test_the_cli_prints_the_warning_of_an_old_folder_left_behind(tmp_path, monkeypatch):
+    prog = Path(__file__).resolve().parents[1] / "fixtures" / "programs" / "denso" / "PICKP.pac"
+    jt = prog.with_name("PICKP_JT.pac")
+    args = ["simulate", str(prog), "--jtable", str(jt), "--robot", "vs6556g", "--out", str(tmp_path / "sim")]
+    first = CliRunner().invoke(main, args, catch_exceptions=False)
+    assert first.exit_code == 0, first.output
+    _unlink_refused(monkeypatch, "plan.json" if (tmp_path / "sim" / "plan.json").exists() else MARKER)
+    r = CliRunner().invoke(main, [*args, "--force"], catch_exceptions=False)
+    monkeypatch.undo()
+    assert r.exit_code == 0, r.output
+    lines = [ln for ln in r.stderr.splitlines() if "gen2pac-old" in ln]
+    assert len(lines) == 1 and lines[0].startswith("warning: --out") and "Permission denied" in lines[0], r.stderr
+    left = strays(tmp_path)
+    assert len(left) == 1 and left[0] in lines[0]
+    shutil.rmtree(tmp_path / left[0])

@@ -37,12 +37,12 @@ def _as_from_a_terminal() -> None:
 
 
 def interrupt(tmp_path: Path, delay: float, sig: int, *, group: bool = True, twice: float | None = None, extra=(),
-              what=("--job", str(JOB), "--jobs", "2")):
-    """Start ``gen2pac plan`` (``what``: the job on the pool) in its own session, send ``sig`` after ``delay`` s (to the group
+              what=("plan", "--job", str(JOB), "--jobs", "2")):
+    """Start ``gen2pac <what>`` (default: plan the job on the pool) in its own session, send ``sig`` after ``delay`` s (to the group
     or the leader alone; again ``twice`` s later); the exit code, seconds from the (first) signal to
     the exit of every process of the group, stderr, and the processes left."""
     out = tmp_path / "out"
-    cmd = [str(SCRIPT), "plan", *what, "--out", str(out), "-q", *extra]
+    cmd = [str(SCRIPT), *what, "--out", str(out), "-q", *extra]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True, cwd=REPO,
                             env={**os.environ, "PYTHONUNBUFFERED": "1"}, preexec_fn=_as_from_a_terminal)
     time.sleep(delay)
@@ -80,15 +80,20 @@ CASES = [  # (delay s, signal, to the group, second signal after s)
 ]
 
 
-ONE_MOVE = ("--robot", "vs6556g")  # one move: its two planner starts run in two processes (timeopt.run_both)
+ONE_MOVE = ("plan", "--robot", "vs6556g")  # one move: its two planner starts run in two processes (timeopt.run_both)
+IMPORT = ("import", str(REPO / "tests" / "fixtures" / "programs" / "kuka" / "PALLET.src"), "--robot", "kr6r900",
+          "--jobs", "2")  # a program of 16 motions, its moves planned on the pool
 
 
 @pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the process pool and /proc are Linux's")
 @pytest.mark.parametrize("delay, sig, group, twice, what", [
-    *[(*case, ("--job", str(JOB), "--jobs", "2")) for case in CASES],
+    *[(*case, ("plan", "--job", str(JOB), "--jobs", "2")) for case in CASES],
     *[(d, signal.SIGINT, True, None, ONE_MOVE) for d in (1.0, 1.6, 2.2)],
     (1.5, signal.SIGTERM, False, None, ONE_MOVE),
+    *[(d, signal.SIGINT, True, None, IMPORT) for d in (1.0, 3.0, 6.0, 9.0)],
+    (4.0, signal.SIGINT, True, 0.2, IMPORT),
+    (5.0, signal.SIGTERM, False, None, IMPORT),
 ])
 def test_an_interrupt_while_the_pool_plans_ends_at_once_and_cleanly(tmp_path, delay, sig, group, twice, what):
     code, elapsed, err, left = interrupt(tmp_path, delay, sig, group=group, twice=twice, what=what)

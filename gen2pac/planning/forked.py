@@ -9,7 +9,8 @@ whatever reason (a result, an error, KeyboardInterrupt, SIGTERM raised as
 :class:`gen2pac.errors.Terminated`), with SIGINT and SIGTERM held back meanwhile so a second
 Ctrl-C cannot cut the clean-up short; it is delivered as soon as the workers are gone. SIGTERM has
 its default action in a worker (it ends it), and a worker dies with its parent (Linux's
-PR_SET_PDEATHSIG), so none is left behind even if the parent is killed.
+PR_SET_PDEATHSIG), so none is left behind even if the parent is killed, or if a signal taken by
+another thread of the parent (a BLAS thread does not hold it back) still cuts the clean-up short.
 
 There are no shared queues, locks or helper threads (what multiprocessing.Pool uses, and where an
 interrupt could leave a worker blocked writing its result with nobody reading): each worker has

@@ -108,3 +108,19 @@ def test_an_interrupt_while_the_pool_plans_ends_at_once_and_cleanly(tmp_path, de
     assert "Traceback" not in err and "Process " not in err
     assert not (tmp_path / "out").exists()
     assert [n for n in os.listdir(tmp_path) if "gen2pac-" in n] == []
+
+
+@pytest.mark.parametrize("name, raises", [("plan", True), ("import", True), ("stream", False)])
+def test_sigterm_raises_terminated_in_every_command_but_stream(name, raises):
+    """The stream keeps SIGTERM's default (its stop is its own: targets/denso/stream/session.py);
+    every other command ends on SIGTERM as on Ctrl-C, and the handler is put back after it."""
+    import click
+
+    from gen2pac.cli.common import _raise_terminated, _sigterm_raises
+
+    before = signal.getsignal(signal.SIGTERM)
+    with click.Context(click.Command(name), info_name=name):
+        with _sigterm_raises():
+            during = signal.getsignal(signal.SIGTERM)
+    assert (during is _raise_terminated) == raises
+    assert signal.getsignal(signal.SIGTERM) is before

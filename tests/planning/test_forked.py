@@ -67,3 +67,33 @@ def test_a_worker_that_dies_is_an_error_not_a_hang():
         w.submit(0)
         with pytest.raises(RuntimeError, match="ended without a result"):
             w.result()
+
+
+def test_workers_die_with_a_parent_that_is_killed(tmp_path):
+    """SIGKILL gives the parent no clean-up; its workers end anyway (PR_SET_PDEATHSIG)."""
+    import subprocess
+
+    code = ("import sys, time\n"
+            "from gen2pac.planning.forked import workers\n"
+            "with workers(2, lambda x: time.sleep(60)) as ws:\n"
+            "    for w in ws:\n"
+            "        w.submit(0)\n"
+            "    print(' '.join(str(w.proc.pid) for w in ws), flush=True)\n"
+            "    time.sleep(60)\n")
+    parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    pids = [int(p) for p in parent.stdout.readline().split()]
+    assert len(pids) == 2
+    parent.kill()
+    parent.wait()
+    deadline = time.monotonic() + 2.0
+    while time.monotonic() < deadline and any(os.path.exists(f"/proc/{p}") and "Z" not in _state(p) for p in pids):
+        time.sleep(0.02)
+    assert not any(os.path.exists(f"/proc/{p}") and "Z" not in _state(p) for p in pids)
+
+
+def _state(pid: int) -> str:
+    try:
+        stat = open(f"/proc/{pid}/stat").read()
+    except OSError:
+        return "Z"
+    return stat[stat.rindex(")") + 2:].split()[0]

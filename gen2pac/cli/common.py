@@ -35,11 +35,16 @@ def _interrupt_in(exc: BaseException | None) -> KeyboardInterrupt | None:
 
 def exit_interrupted(interrupt: KeyboardInterrupt) -> None:
     """The one line and exit code of Ctrl-C (130) or SIGTERM (143). The command ends here: a
-    second Ctrl-C (or a SIGTERM) must not cut it short with a traceback, so both are held from
-    now on, never delivered (the process exits)."""
+    second Ctrl-C (or a SIGTERM) must not cut it short with a traceback, nor kill the process
+    while Python shuts down (it puts SIGINT's default action back then, and another thread may
+    take the signal): both are ignored from now on."""
     from gen2pac.errors import Terminated
 
-    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    for s in (signal.SIGINT, signal.SIGTERM):
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(s, signal.SIG_IGN)
+        else:
+            signal.pthread_sigmask(signal.SIG_BLOCK, {s})
     if isinstance(interrupt, Terminated):
         click.echo("error: terminated (SIGTERM); nothing was written", err=True)
         sys.exit(Terminated.exit_code)

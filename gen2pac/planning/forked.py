@@ -35,12 +35,33 @@ class WorkerDied(RuntimeError):
 
 @contextlib.contextmanager
 def signals_held() -> Iterator[None]:
-    """SIGINT and SIGTERM wait (pending, not lost) until the block is left."""
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+    """SIGINT and SIGTERM wait (noted, not lost) until the block is left, then the first one
+    noted is handled as it would have been (KeyboardInterrupt, Terminated). Their handlers are
+    swapped, not the thread's signal mask: whichever thread of the process the kernel hands a
+    signal to (a BLAS thread does not block it), it is only noted. Outside the main thread, where
+    handlers cannot be set, the thread's mask holds them instead."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        mask = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+        try:
+            yield
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+        return
+    noted: list[int] = []
+    old = {s: signal.signal(s, lambda signum, frame: noted.append(signum)) for s in _HELD}
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        for s, handler in old.items():
+            signal.signal(s, handler)
+        if noted:
+            handler = old[noted[0]]
+            if callable(handler):
+                handler(noted[0], None)
+            elif handler == signal.SIG_DFL:
+                os.kill(os.getpid(), noted[0])
 
 
 def _die_with_parent(parent: int) -> None:
@@ -59,7 +80,7 @@ def _serve(conn, fn: Callable[[Any], Any], parent: int) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     _die_with_parent(parent)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, _HELD)  # held since the fork (Worker)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, _HELD)  # if held by the parent's mask (signals_held)
     try:
         while True:
             try:
@@ -87,7 +108,7 @@ class Worker:
 
     def __init__(self, ctx, fn: Callable[[Any], Any]):
         self.conn, child = ctx.Pipe(duplex=True)
-        with signals_held():  # the child starts with them held: it ignores SIGINT before one arrives
+        with signals_held():  # the child starts with them only noted: it ignores SIGINT before one counts
             self.proc = ctx.Process(target=_serve, args=(child, fn, os.getpid()), daemon=True)
             self.proc.start()
         child.close()

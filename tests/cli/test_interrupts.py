@@ -89,8 +89,8 @@ IMPORT = ("import", str(REPO / "tests" / "fixtures" / "programs" / "kuka" / "PAL
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the process pool and /proc are Linux's")
 @pytest.mark.parametrize("delay, sig, group, twice, what", [
     *[(*case, ("plan", "--job", str(JOB), "--jobs", "2")) for case in CASES],
-    *[(d, signal.SIGINT, True, None, ONE_MOVE) for d in (1.0, 1.6, 2.2)],
-    (1.5, signal.SIGTERM, False, None, ONE_MOVE),
+    *[(d, signal.SIGINT, True, None, ONE_MOVE) for d in (0.8, 1.2, 1.5)],  # it ends after some 2.5 s
+    (1.0, signal.SIGTERM, False, None, ONE_MOVE),
     *[(d, signal.SIGINT, True, None, IMPORT) for d in (1.0, 3.0, 6.0, 9.0)],
     (4.0, signal.SIGINT, True, 0.2, IMPORT),
     (5.0, signal.SIGTERM, False, None, IMPORT),

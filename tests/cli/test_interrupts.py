@@ -37,13 +37,15 @@ def _as_from_a_terminal() -> None:
 
 
 def interrupt(tmp_path: Path, delay: float, sig: int, *, group: bool = True, twice: float | None = None, extra=(),
-              what=("plan", "--job", str(JOB), "--jobs", "2")):
-    """Start ``gen2pac <what>`` (default: plan the job on the pool) in its own session, send ``sig`` after ``delay`` s (to the group
-    or the leader alone; again ``twice`` s later); the exit code, seconds from the (first) signal to
-    the exit of every process of the group, stderr, and the processes left."""
+              what=("plan", "--job", str(JOB), "--jobs", "2"), exe=(str(SCRIPT),), cwd=REPO):
+    """Start ``gen2pac <what>`` (default: plan the job on the pool) in its own session, send ``sig``
+    after ``delay`` s (to the group or the leader alone; again ``twice`` s later); the exit code,
+    seconds from the (first) signal to
+    the exit of every process of the group, stderr, and the processes left (bench/interrupts.py
+    runs another tree's code with ``exe`` ``python -m gen2pac.cli`` and ``cwd`` that tree)."""
     out = tmp_path / "out"
-    cmd = [str(SCRIPT), *what, "--out", str(out), "-q", *extra]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True, cwd=REPO,
+    cmd = [*exe, *what, "--out", str(out), "-q", *extra]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True, cwd=cwd,
                             env={**os.environ, "PYTHONUNBUFFERED": "1"}, preexec_fn=_as_from_a_terminal)
     time.sleep(delay)
     send = (lambda s: os.killpg(proc.pid, s)) if group else proc.send_signal

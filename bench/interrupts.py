@@ -5,6 +5,7 @@ tests/cli/test_interrupts.py asserts per run: exit code (130 / 143), one ``error
 traceback text, no process of the command left, all of them gone within 1.5 s of the signal.
 
     python bench/interrupts.py                       # 27 runs of plan --job, this checkout's gen2pac
+    python bench/interrupts.py --max-delay 7         # signals up to 7 s in (a busy machine plans slower)
     python bench/interrupts.py --command import --runs 18 --max-delay 15
     python bench/interrupts.py --tree /tmp/old       # another tree's code (python -m gen2pac.cli there),
                                                      # e.g. `git archive 35ccce7 | tar -x -C /tmp/old`
@@ -34,7 +35,7 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=27)
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--command", choices=["plan", "import"], default="plan")
-    ap.add_argument("--max-delay", type=float, default=7.0, help="latest signal, s after the start (>= 0.5)")
+    ap.add_argument("--max-delay", type=float, default=5.0, help="latest signal, s after the start (>= 0.5)")
     ap.add_argument("--tree", type=Path, help="run this tree's code with python -m gen2pac.cli")
     a = ap.parse_args()
     rng = random.Random(a.seed)
@@ -49,9 +50,13 @@ def main() -> None:
         delay = rng.uniform(0.5, a.max_delay)
         code, elapsed, err, left = interrupt(Path(tempfile.mkdtemp()), delay, sig, group=group, twice=twice, **extra)
         lines = [ln for ln in err.splitlines() if ln.strip()]
+        if elapsed < 0:  # the command ended before the signal: not an interrupt
+            rows[kind]["ended before the signal"] += 1
+            print(f"{i:3d} {kind:13} at {delay:5.2f} s: ended before it (exit {code})", file=sys.stderr)
+            continue
         want = 130 if sig == signal.SIGINT else 143
         c = rows[kind]
-        c["runs"] += 1
+        c["interrupted"] += 1
         c["hung (30 s)"] += code is None
         c["process left"] += bool(left)
         c["traceback text"] += "Traceback" in err or "Process " in err
@@ -63,7 +68,8 @@ def main() -> None:
             worst[kind] = max(worst[kind], elapsed)
         print(f"{i:3d} {kind:13} at {delay:5.2f} s: exit {code}, {elapsed:5.2f} s, "
               f"{'clean' if clean else lines[:2]}{'; left: ' + ', '.join(left) if left else ''}", file=sys.stderr)
-    keys = ["runs", "clean", "traceback text", "no line", "process left", "hung (30 s)"]
+    keys = ["interrupted", "clean", "traceback text", "no line", "process left", "hung (30 s)",
+            "ended before the signal"]
     exits = sorted({k for c in rows.values() for k in c if k.startswith("exit ")})
     print(f"\n{a.command}, {a.runs} runs (seed {a.seed}, signals 0.5 .. {a.max_delay:g} s after the start)"
           f"{'' if a.tree is None else f', code of {a.tree}'}\n")

@@ -41,13 +41,16 @@ def interrupt(tmp_path: Path, delay: float, sig: int, *, group: bool = True, twi
     """Start ``gen2pac <what>`` (default: plan the job on the pool) in its own session, send ``sig``
     after ``delay`` s (to the group or the leader alone; again ``twice`` s later); the exit code,
     seconds from the (first) signal to
-    the exit of every process of the group, stderr, and the processes left (bench/interrupts.py
+    the exit of every process of the group (-1: it ended before the signal), stderr, and the
+    processes left (bench/interrupts.py
     runs another tree's code with ``exe`` ``python -m gen2pac.cli`` and ``cwd`` that tree)."""
     out = tmp_path / "out"
     cmd = [*exe, *what, "--out", str(out), "-q", *extra]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True, cwd=cwd,
                             env={**os.environ, "PYTHONUNBUFFERED": "1"}, preexec_fn=_as_from_a_terminal)
     time.sleep(delay)
+    if proc.poll() is not None:  # it ended before the signal: elapsed -1
+        return proc.returncode, -1.0, proc.communicate()[1].decode(errors="replace"), _group(proc.pid)
     send = (lambda s: os.killpg(proc.pid, s)) if group else proc.send_signal
     t0 = time.monotonic()
     send(sig)
@@ -100,6 +103,7 @@ IMPORT = ("import", str(REPO / "tests" / "fixtures" / "programs" / "kuka" / "PAL
 def test_an_interrupt_while_the_pool_plans_ends_at_once_and_cleanly(tmp_path, delay, sig, group, twice, what):
     code, elapsed, err, left = interrupt(tmp_path, delay, sig, group=group, twice=twice, what=what)
     assert code is not None, f"still running 30 s after the signal: {left}"
+    assert elapsed >= 0, f"the command ended (exit {code}) before the signal at {delay} s: send it earlier"
     assert left == [], f"processes left after the command ended: {left}"
     assert elapsed < GRACE_S, f"{elapsed:.2f} s from the signal to the end"
     want, word = (130, "interrupted") if sig == signal.SIGINT else (143, "terminated")

@@ -75,10 +75,14 @@ def _die_with_parent(parent: int) -> None:
         os._exit(1)
 
 
-def _serve(conn, fn: Callable[[Any], Any], parent: int) -> None:
-    """A worker's life: tasks from ``conn`` until it is closed; never raises (nothing printed)."""
+def _serve(conn, fn: Callable[[Any], Any], parent: int, parents_ends: tuple = ()) -> None:
+    """A worker's life: tasks from ``conn`` until it is closed; never raises (nothing printed).
+    ``parents_ends``: the parent's ends of this worker's pipe and of the workers forked before
+    it, inherited by the fork: closed, so that a pipe ends when the parent does."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    for end in parents_ends:
+        end.close()
     _die_with_parent(parent)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, _HELD)  # if held by the parent's mask (signals_held)
     try:
@@ -106,10 +110,11 @@ def _serve(conn, fn: Callable[[Any], Any], parent: int) -> None:
 class Worker:
     """One forked process running ``fn(task)`` for each task it is sent. Made by :func:`workers`."""
 
-    def __init__(self, ctx, fn: Callable[[Any], Any]):
+    def __init__(self, ctx, fn: Callable[[Any], Any], before: tuple["Worker", ...] = ()):
         self.conn, child = ctx.Pipe(duplex=True)
         with signals_held():  # the child starts with them only noted: it ignores SIGINT before one counts
-            self.proc = ctx.Process(target=_serve, args=(child, fn, os.getpid()), daemon=True)
+            ends = (self.conn, *(w.conn for w in before))
+            self.proc = ctx.Process(target=_serve, args=(child, fn, os.getpid(), ends), daemon=True)
             self.proc.start()
         child.close()
         self.busy = False
@@ -149,7 +154,7 @@ def workers(n: int, fn: Callable[[Any], Any]) -> Iterator[list[Worker]]:
     started: list[Worker] = []
     try:
         for _ in range(n):
-            started.append(Worker(ctx, fn))
+            started.append(Worker(ctx, fn, tuple(started)))
         yield started
     finally:
         with signals_held():

@@ -97,3 +97,17 @@ def _state(pid: int) -> str:
     except OSError:
         return "Z"
     return stat[stat.rindex(")") + 2:].split()[0]
+
+
+def test_a_worker_holds_no_end_of_the_parents_pipes():
+    """Else a worker whose parent died (without PR_SET_PDEATHSIG) would wait on its pipe forever."""
+    def open_inodes(_):
+        return {os.readlink(f"/proc/self/fd/{fd}") for fd in os.listdir("/proc/self/fd")
+                if os.path.exists(f"/proc/self/fd/{fd}")}
+
+    with workers(3, open_inodes) as ws:
+        parents = {os.readlink(f"/proc/self/fd/{w.conn.fileno()}") for w in ws}
+        for w in ws:
+            w.submit(0)
+        for w in ws:
+            assert not (w.result() & parents)

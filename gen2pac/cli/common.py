@@ -119,6 +119,29 @@ def _sigterm_raises():
         signal.signal(signal.SIGTERM, old)
 
 
+# native extension modules a command loads; boost.python's (pinocchio, eigenpy, coal) and pybind11's
+# (matplotlib's ft2font, which toppra imports) cannot take an exception half-way through their
+# initialisation. The commands that re-time paths load toppra (0.65 s) too.
+NATIVE_MODULES = ("numpy", "scipy.linalg", "pinocchio")
+RETIMING_COMMANDS = {"plan", "import"}
+
+
+def load_native(modules=NATIVE_MODULES) -> None:
+    """Import ``modules`` with SIGINT and SIGTERM held back until they are loaded (planning.forked.
+    signals_held: then the signal acts as it would have). A Ctrl-C or SIGTERM that lands inside
+    a boost.python module's initialisation leaves it half-made: pinocchio raises "ImportError:
+    initialization failed" with no trace of the interrupt, and Python aborts when it shuts down
+    ("Fatal Python error", exit -6); so does a Ctrl-C inside matplotlib's ft2font, which toppra
+    imports. Seen about once in 20 interrupted runs of `gen2pac plan` at 1 s."""
+    import importlib
+
+    from gen2pac.planning.forked import signals_held
+
+    with signals_held():
+        for name in modules:
+            importlib.import_module(name)
+
+
 def handle_errors(fn):
     """Map gen2pac errors to one line on stderr and an exit code (2 input, 1 planning, 130 Ctrl-C,
     143 SIGTERM)."""
@@ -128,6 +151,9 @@ def handle_errors(fn):
         debug = bool(kwargs.get("debug"))
         try:
             with _sigterm_raises():
+                ctx = click.get_current_context(silent=True)
+                retimes = ctx is not None and ctx.info_name in RETIMING_COMMANDS
+                load_native(NATIVE_MODULES + (("toppra",) if retimes else ()))
                 return fn(*args, **kwargs)
         except click.exceptions.Exit:
             raise

@@ -130,3 +130,16 @@ def test_sigterm_raises_terminated_in_every_command_but_stream(name, raises):
             during = signal.getsignal(signal.SIGTERM)
     assert (during is _raise_terminated) == raises
     assert signal.getsignal(signal.SIGTERM) is before
+
+
+def test_an_interrupt_while_native_modules_load_waits_until_they_are_loaded(tmp_path):
+    """cli.common.load_native: a SIGINT that arrives while a module is being imported is held back
+    until the import is complete, then acts (KeyboardInterrupt): the module is whole, not half-made."""
+    (tmp_path / "slow_native.py").write_text(
+        "import os, signal, time\nos.kill(os.getpid(), signal.SIGINT)\ntime.sleep(0.05)\nLOADED = True\n")
+    code = ("import sys\nfrom gen2pac.cli.common import load_native\ntry:\n    load_native(('slow_native',))\n"
+            "except KeyboardInterrupt:\n    print('interrupted after', sys.modules['slow_native'].LOADED)\n")
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=60,
+                       env={**os.environ, "PYTHONPATH": str(tmp_path)})
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "interrupted after True"

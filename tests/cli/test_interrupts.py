@@ -76,6 +76,25 @@ def interrupt(tmp_path: Path, delay: float, sig: int, *, group: bool = True, twi
     return proc.returncode, elapsed, err.decode(errors="replace"), left
 
 
+LATEST = 0.7  # the latest moment of a signal, as a share of the command's uninterrupted time
+_UNINTERRUPTED: dict[tuple, float] = {}
+
+
+def uninterrupted_s(what: tuple, tmp_path: Path) -> float:
+    """Wall time (s) of ``gen2pac <what>`` run to its end on this machine now (once per test run)."""
+    if what not in _UNINTERRUPTED:
+        out = tmp_path / "uninterrupted"
+        t0 = time.monotonic()
+        r = subprocess.run([str(SCRIPT), *what, "--out", str(out), "-q", "--force"], capture_output=True, cwd=REPO,
+                           timeout=600)
+        assert r.returncode == 0, r.stderr
+        _UNINTERRUPTED[what] = time.monotonic() - t0
+        import shutil
+
+        shutil.rmtree(out, ignore_errors=True)
+    return _UNINTERRUPTED[what]
+
+
 CASES = [  # (delay s, signal, to the group, second signal after s)
     *[(d, signal.SIGINT, True, None) for d in (0.15, 0.3, 0.5, 0.8, 1.5, 2.0, 2.6, 3.2, 4.0, 5.0, 6.0)],
     *[(d, signal.SIGINT, True, 0.1) for d in (2.2, 3.5, 5.0)],
@@ -101,6 +120,9 @@ IMPORT = ("import", str(REPO / "tests" / "fixtures" / "programs" / "kuka" / "PAL
     (5.0, signal.SIGTERM, False, None, IMPORT),
 ])
 def test_an_interrupt_while_the_pool_plans_ends_at_once_and_cleanly(tmp_path, delay, sig, group, twice, what):
+    # the delays were chosen on a busy machine; on an idle one the command ends sooner: each signal
+    # comes at the latest at LATEST of the command's own uninterrupted time measured here
+    delay = min(delay, LATEST * uninterrupted_s(what, tmp_path))
     code, elapsed, err, left = interrupt(tmp_path, delay, sig, group=group, twice=twice, what=what)
     assert code is not None, f"still running 30 s after the signal: {left}"
     assert elapsed >= 0, f"the command ended (exit {code}) before the signal at {delay} s: send it earlier"

@@ -65,7 +65,7 @@ def at_leg_speed(robot: Robot, plan_: Plan, dt: float) -> Plan:
     k = plan_.leg.slowdown
     if k <= 1.0:
         return plan_
-    from gen2pac.planning.retime import slowed
+    from gen2pac.planning.slowed import slowed
 
     nodes = plan_.nodes
     via_t = np.asarray(plan_.trajectory.node_t)[list(nodes.via_index)] if nodes.via_index else ()
